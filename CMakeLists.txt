@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(Camber VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CAMBER_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CAMBER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(SUNDIALS REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ADOLC REQUIRED IMPORTED_TARGET adolc)
+find_package(Boost REQUIRED)
+
+# Warnings apply to Camber's own targets only (third-party headers are SYSTEM).
+set(CAMBER_WARNINGS -Wall -Wextra -Wpedantic)
+
+add_subdirectory(engine)
+add_subdirectory(app)
+if(CAMBER_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CAMBER_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,41 @@
+// camber simulate MODEL.json --t-end T --dt-out H --out FILE.csv|.json
+#include <cstdio>
+
+#include "app/commands.hpp"
+#include "app/options.hpp"
+#include "engine/io/model_loader.hpp"
+#include "engine/io/results.hpp"
+
+namespace camber::app {
+
+void registerSimulate(CLI::App& app) {
+  auto* cmd = app.add_subcommand("simulate", "Forward dynamics of a model; writes channels to CSV or JSON");
+  static std::string file, out;
+  static std::vector<std::string> sets;
+  static SimulationOptions opt;
+  cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--t-end", opt.t_end, "End time [s]")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--dt-out", opt.dt_out, "Output interval [s]")->required()->check(CLI::PositiveNumber);
+  cmd->add_option("--rtol", opt.integrator.rtol, "Relative tolerance of the integrator")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--atol", opt.integrator.atol, "Absolute tolerance of the integrator")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-step", opt.integrator.max_step, "Largest integrator step [s] (0: no limit)")->capture_default_str();
+  cmd->add_option("--out", out, "Result file (.csv or .json)")->required();
+  cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
+  cmd->callback([] {
+    const Model m = loadModel(file, parseSets(sets));
+    if (out.size() < 5 || (out.substr(out.size() - 4) != ".csv" && out.substr(out.size() - 5) != ".json"))
+      throw InputError(out, "--out", "output file must end in .csv or .json");
+    const SimulationResult r = simulate(m, opt);
+    writeResults(out, m, r);
+    const Channel* E = r.find("energy.total");
+    double e0 = E->values.front(), drift = 0;
+    for (double e : E->values) drift = std::max(drift, std::abs(e - e0));
+    std::printf("%s: %d DOF, t = 0 .. %g s, %ld steps, %ld evaluations, %ld repartitions, %.3f s wall\n",
+                m.name.c_str(), r.info.dof(), opt.t_end, r.stats.steps, r.rhs_evaluations, r.repartitions,
+                r.wall_seconds);
+    std::printf("max closure residual %.3g m, total energy %.6g J (max change %.3g J)\n", r.max_position_residual, e0, drift);
+    std::printf("wrote %s (%zu channels x %zu samples)\n", out.c_str(), r.channels.size(), r.channels[0].values.size());
+  });
+}
+
+}  // namespace camber::app

@@ -1,0 +1,12 @@
+#pragma once
+// Each headless subcommand registers itself on the CLI11 application. A command's callback
+// throws camber::InputError / NumericalError; main() prints them and exits non-zero.
+#include <CLI/CLI.hpp>
+
+namespace camber::app {
+
+void registerCheck(CLI::App& app);
+void registerSimulate(CLI::App& app);
+void registerStudy(CLI::App& app);
+
+}  // namespace camber::app

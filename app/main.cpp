@@ -1,0 +1,28 @@
+// camber: the command-line entry point. Headless subcommands (check, simulate, study, ...).
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "engine/core/errors.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Camber: dynamic response optimization of multibody vehicle models (SI units)"};
+  app.require_subcommand(1);
+  camber::app::registerCheck(app);
+  camber::app::registerSimulate(app);
+  camber::app::registerStudy(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const camber::InputError& e) {
+    std::cerr << "camber: error: " << e.what() << '\n';
+    return 2;
+  } catch (const camber::NumericalError& e) {
+    std::cerr << "camber: numerical failure " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "camber: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

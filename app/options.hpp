@@ -1,0 +1,29 @@
+#pragma once
+// Command-line helpers shared by the subcommands.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "engine/core/errors.hpp"
+
+namespace camber::app {
+
+// "NAME=VALUE" pairs (SI values) for --set.
+inline std::map<std::string, double> parseSets(const std::vector<std::string>& sets) {
+  std::map<std::string, double> out;
+  for (const std::string& s : sets) {
+    const auto eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("", "--set " + s, "expected NAME=VALUE");
+    try {
+      size_t used = 0;
+      const double v = std::stod(s.substr(eq + 1), &used);
+      if (used != s.size() - eq - 1) throw std::invalid_argument("trailing");
+      out[s.substr(0, eq)] = v;
+    } catch (const std::exception&) {
+      throw InputError("", "--set " + s, "the value after '=' is not a number");
+    }
+  }
+  return out;
+}
+
+}  // namespace camber::app

@@ -1,0 +1,209 @@
+#pragma once
+// Force stage: gravity and the model's force elements, as Cartesian body forces
+// F_b = [f; n_O] (force, moment about the ground origin; a force f at point P adds [f; P × f])
+// and generalized forces on joint coordinates. Templated on the scalar.
+#include <cmath>
+
+#include "engine/core/scalar.hpp"
+#include "engine/model/time_function.hpp"
+#include "engine/multibody/data.hpp"
+
+namespace camber {
+
+// State of one force element, for output and energy.
+template <class S>
+struct ElementState {
+  S length = S(0);  // spring length [m], joint coordinate [m or rad], torsion angle [rad]
+  S rate = S(0);    // its time derivative
+  S force = S(0);   // tension [N] or torque [N m] (positive opposes extension)
+};
+
+template <class S> void computeForces(Data<S>& d);
+template <class S> ElementState<S> elementState(const Data<S>& d, size_t element);
+template <class S> S potentialEnergy(const Data<S>& d);
+
+// Piecewise-linear interpolation with linear extrapolation beyond the table (dampers).
+template <class S>
+S piecewiseLinear(const std::vector<double>& x, const std::vector<double>& y, const S& v) {
+  const double vv = value(v);
+  size_t i = 0;
+  while (i + 2 < x.size() && vv > x[i + 1]) ++i;
+  const double slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
+  return S(y[i]) + S(slope) * (v - S(x[i]));
+}
+
+namespace detail {
+template <class S>
+void addPointForce(Data<S>& d, int body, const Vec3<S>& P, const Vec3<S>& f) {
+  if (body < 0) return;
+  Vec6<S>& F = d.F[static_cast<size_t>(body)];
+  F.template head<3>() += f;
+  F.template tail<3>() += P.cross(f);
+}
+template <class S>
+void addTorque(Data<S>& d, int body, const Vec3<S>& t) {
+  if (body < 0) return;
+  d.F[static_cast<size_t>(body)].template tail<3>() += t;
+}
+template <class S>
+int nodeOf(const Data<S>& d, int body) {
+  return body < 0 ? -1 : d.model->bodies[static_cast<size_t>(body)].node;
+}
+template <class S>
+Vec3<S> bodyPoint(const Data<S>& d, int body, const Eigen::Vector3d& P) {
+  const int n = nodeOf(d, body);
+  const Vec3<S> Ps = P.cast<S>();
+  return n < 0 ? Ps : Vec3<S>(d.R[static_cast<size_t>(n)] * Ps + d.p[static_cast<size_t>(n)]);
+}
+template <class S>
+Vec3<S> bodyVector(const Data<S>& d, int body, const Eigen::Vector3d& u) {
+  const int n = nodeOf(d, body);
+  const Vec3<S> us = u.cast<S>();
+  return n < 0 ? us : Vec3<S>(d.R[static_cast<size_t>(n)] * us);
+}
+template <class S>
+Vec6<S> bodyVelocity(const Data<S>& d, int body) {
+  const int n = nodeOf(d, body);
+  return n < 0 ? Vec6<S>::Zero() : d.Z[static_cast<size_t>(n)];
+}
+
+// Relative rotation of body b with respect to body a about axis u fixed in a:
+// θ = atan2(n·(r_a × r_b), r_a·r_b), r_a, r_b reference vectors ⟂ u fixed in a and b.
+// Gradients g_a, g_b give δθ = g_a·δφ_a + g_b·δφ_b for small body rotations δφ, so the
+// torque τ g acts with exactly the virtual work of the angle.
+template <class S>
+struct TorsionGeometry {
+  S theta;
+  Vec3<S> ga, gb;
+};
+template <class S>
+TorsionGeometry<S> torsionGeometry(const Data<S>& d, const ForceElement& e) {
+  using std::atan2;
+  const Vec3<S> n = bodyVector(d, e.body_a, e.axis);
+  const Vec3<S> a = bodyVector(d, e.body_a, e.ref);
+  const Vec3<S> b = bodyVector(d, e.body_b, e.ref);
+  const S x = a.dot(b);
+  const S y = n.dot(a.cross(b));
+  const S den = x * x + y * y;
+  TorsionGeometry<S> g;
+  g.theta = atan2(y, x);
+  const Vec3<S> dyb = n * x - a * n.dot(b);
+  const Vec3<S> dya = -b.cross(n.cross(a));
+  g.gb = (x * dyb - y * b.cross(a)) / den;
+  g.ga = (x * dya - y * a.cross(b)) / den;
+  return g;
+}
+}  // namespace detail
+
+template <class S>
+ElementState<S> elementState(const Data<S>& d, size_t element) {
+  using std::sqrt;
+  const ForceElement& e = d.model->forces[element];
+  ElementState<S> st;
+  switch (e.kind) {
+    case ForceElement::Kind::PointSpringDamper: {
+      const Vec3<S> Pa = detail::bodyPoint(d, e.body_a, e.pa);
+      const Vec3<S> Pb = detail::bodyPoint(d, e.body_b, e.pb);
+      const Vec6<S> Za = detail::bodyVelocity(d, e.body_a), Zb = detail::bodyVelocity(d, e.body_b);
+      const Vec3<S> va = Za.template head<3>() + Za.template tail<3>().cross(Pa);
+      const Vec3<S> vb = Zb.template head<3>() + Zb.template tail<3>().cross(Pb);
+      const Vec3<S> dv = Pb - Pa;
+      st.length = sqrt(dv.dot(dv));
+      st.rate = dv.dot(vb - va) / st.length;
+      const S damper = e.damper_v.empty() ? d.val(e.damping) * st.rate
+                                          : piecewiseLinear(e.damper_v, e.damper_f, st.rate);
+      st.force = d.val(e.stiffness) * (st.length - d.val(e.free_length)) + damper + d.val(e.preload);
+      break;
+    }
+    case ForceElement::Kind::JointSpringDamper: {
+      st.length = d.z(e.coord);
+      st.rate = d.zd(e.coord);
+      st.force = d.val(e.stiffness) * (st.length - d.val(e.free_length)) +
+                 d.val(e.damping) * st.rate + d.val(e.preload);
+      break;
+    }
+    case ForceElement::Kind::TorsionSpring: {
+      const auto g = detail::torsionGeometry(d, e);
+      const Vec6<S> Za = detail::bodyVelocity(d, e.body_a), Zb = detail::bodyVelocity(d, e.body_b);
+      st.length = g.theta;
+      st.rate = g.ga.dot(Za.template tail<3>()) + g.gb.dot(Zb.template tail<3>());
+      st.force = d.val(e.stiffness) * (g.theta - d.val(e.free_length)) + d.val(e.damping) * st.rate +
+                 d.val(e.preload);
+      break;
+    }
+    case ForceElement::Kind::AppliedForce:
+    case ForceElement::Kind::AppliedTorque:
+      break;
+  }
+  return st;
+}
+
+template <class S>
+void computeForces(Data<S>& d) {
+  const Model& m = *d.model;
+  // Gravity at each centre of mass.
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    d.F[i].setZero();
+    const Vec3<S> f = d.mass[i] * d.gravity;
+    d.F[i] << f, d.c[i].cross(f);
+  }
+  d.Qjoint.setZero();
+  auto resolve = [&](const Real& r) { return d.val(r); };
+  for (size_t k = 0; k < m.forces.size(); ++k) {
+    const ForceElement& e = m.forces[k];
+    switch (e.kind) {
+      case ForceElement::Kind::PointSpringDamper: {
+        // Tension F along the line from a to b: +F e on a, -F e on b.
+        const ElementState<S> st = elementState(d, k);
+        const Vec3<S> Pa = detail::bodyPoint(d, e.body_a, e.pa);
+        const Vec3<S> Pb = detail::bodyPoint(d, e.body_b, e.pb);
+        const Vec3<S> f = (Pb - Pa) * (st.force / st.length);
+        detail::addPointForce(d, e.body_a, Pa, f);
+        detail::addPointForce(d, e.body_b, Pb, Vec3<S>(-f));
+        break;
+      }
+      case ForceElement::Kind::JointSpringDamper:
+        d.Qjoint(e.coord) -= elementState(d, k).force;
+        break;
+      case ForceElement::Kind::TorsionSpring: {
+        const auto g = detail::torsionGeometry(d, e);
+        const S tau = -elementState(d, k).force;
+        detail::addTorque(d, e.body_a, Vec3<S>(g.ga * tau));
+        detail::addTorque(d, e.body_b, Vec3<S>(g.gb * tau));
+        break;
+      }
+      case ForceElement::Kind::AppliedForce:
+      case ForceElement::Kind::AppliedTorque: {
+        Vec3<S> v(evaluate<S>(e.fx, d.t, resolve).f, evaluate<S>(e.fy, d.t, resolve).f,
+                  evaluate<S>(e.fz, d.t, resolve).f);
+        if (e.body_axes) {
+          const int n = detail::nodeOf(d, e.body_a);
+          if (n >= 0) v = d.R[static_cast<size_t>(n)] * v;
+        }
+        if (e.kind == ForceElement::Kind::AppliedForce)
+          detail::addPointForce(d, e.body_a, detail::bodyPoint(d, e.body_a, e.pa), v);
+        else
+          detail::addTorque(d, e.body_a, v);
+        break;
+      }
+    }
+  }
+}
+
+template <class S>
+S potentialEnergy(const Data<S>& d) {
+  const Model& m = *d.model;
+  S V = S(0);
+  for (size_t i = 0; i < m.bodies.size(); ++i) V -= d.mass[i] * d.gravity.dot(d.c[i]);
+  for (size_t k = 0; k < m.forces.size(); ++k) {
+    const ForceElement& e = m.forces[k];
+    if (e.kind == ForceElement::Kind::AppliedForce || e.kind == ForceElement::Kind::AppliedTorque)
+      continue;
+    const ElementState<S> st = elementState(d, k);
+    const S dl = st.length - d.val(e.free_length);
+    V += S(0.5) * d.val(e.stiffness) * dl * dl + d.val(e.preload) * st.length;
+  }
+  return V;
+}
+
+}  // namespace camber

@@ -1,0 +1,135 @@
+#include "engine/integration/cvodes_integrator.hpp"
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cstring>
+
+#include "engine/core/errors.hpp"
+
+namespace camber {
+
+struct CvodesIntegrator::Impl {
+  OdeSystem* sys = nullptr;
+  IntegratorOptions opt;
+  SUNContext ctx = nullptr;
+  void* mem = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix A = nullptr;
+  SUNLinearSolver LS = nullptr;
+  int n = 0;
+  long reinits = 0;
+  std::string last_rhs_error, last_cvodes_message;
+
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      self->sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+      return 0;
+    } catch (const NumericalError& e) {
+      self->last_rhs_error = e.what();
+      return 1;  // recoverable: CVODES retries with a smaller step
+    } catch (const std::exception& e) {
+      self->last_rhs_error = e.what();
+      return -1;
+    }
+  }
+  static void errHandler(int, const char*, const char* function, char* msg, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    self->last_cvodes_message = std::string(function) + ": " + msg;
+  }
+  void check(int flag, const char* what) const {
+    if (flag < 0) throw NumericalError(0.0, std::string("CVODES set-up failed in ") + what + " (" + CVodeGetReturnFlagName(flag) + ")");
+  }
+};
+
+CvodesIntegrator::CvodesIntegrator(OdeSystem& sys, const IntegratorOptions& opt) : p_(new Impl) {
+  p_->sys = &sys;
+  p_->opt = opt;
+  p_->n = sys.size();
+  if (SUNContext_Create(nullptr, &p_->ctx) != 0) throw NumericalError(0.0, "cannot create SUNDIALS context");
+  p_->y = N_VNew_Serial(p_->n > 0 ? p_->n : 1, p_->ctx);
+}
+
+CvodesIntegrator::~CvodesIntegrator() {
+  if (p_->mem) CVodeFree(&p_->mem);
+  if (p_->LS) SUNLinSolFree(p_->LS);
+  if (p_->A) SUNMatDestroy(p_->A);
+  if (p_->y) N_VDestroy(p_->y);
+  if (p_->ctx) SUNContext_Free(&p_->ctx);
+}
+
+void CvodesIntegrator::init(double t0, const double* y0, double t_stop) {
+  Impl& p = *p_;
+  std::memcpy(N_VGetArrayPointer(p.y), y0, sizeof(double) * static_cast<size_t>(p.n));
+  p.mem = CVodeCreate(CV_BDF, p.ctx);
+  if (!p.mem) throw NumericalError(t0, "CVodeCreate failed");
+  p.check(CVodeInit(p.mem, Impl::rhs, t0, p.y), "CVodeInit");
+  p.check(CVodeSetUserData(p.mem, &p), "CVodeSetUserData");
+  p.check(CVodeSetErrHandlerFn(p.mem, Impl::errHandler, &p), "CVodeSetErrHandlerFn");
+  p.check(CVodeSStolerances(p.mem, p.opt.rtol, p.opt.atol), "CVodeSStolerances");
+  p.A = SUNDenseMatrix(p.n, p.n, p.ctx);
+  p.LS = SUNLinSol_Dense(p.y, p.A, p.ctx);
+  p.check(CVodeSetLinearSolver(p.mem, p.LS, p.A), "CVodeSetLinearSolver");
+  if (p.opt.max_step > 0) p.check(CVodeSetMaxStep(p.mem, p.opt.max_step), "CVodeSetMaxStep");
+  if (p.opt.initial_step > 0) p.check(CVodeSetInitStep(p.mem, p.opt.initial_step), "CVodeSetInitStep");
+  p.check(CVodeSetMaxNumSteps(p.mem, p.opt.max_steps), "CVodeSetMaxNumSteps");
+  p.check(CVodeSetMaxOrd(p.mem, p.opt.max_order), "CVodeSetMaxOrd");
+  p.check(CVodeSetStopTime(p.mem, t_stop), "CVodeSetStopTime");
+  t_ = t0;
+}
+
+double CvodesIntegrator::step() {
+  Impl& p = *p_;
+  sunrealtype tret = t_;
+  p.last_rhs_error.clear();
+  const int flag = CVode(p.mem, t_ + 1.0, p.y, &tret, CV_ONE_STEP);
+  if (flag < 0) {
+    std::string cause = std::string(CVodeGetReturnFlagName(flag));
+    if (!p.last_cvodes_message.empty()) cause += ": " + p.last_cvodes_message;
+    if (!p.last_rhs_error.empty()) cause += "; last equation-of-motion failure: " + p.last_rhs_error;
+    sunrealtype tcur = t_;
+    CVodeGetCurrentTime(p.mem, &tcur);
+    throw NumericalError(tcur, "integrator failed: " + cause);
+  }
+  t_ = tret;
+  return t_;
+}
+
+void CvodesIntegrator::interpolate(double t, double* y) const {
+  N_Vector v = N_VMake_Serial(p_->n, y, p_->ctx);
+  const int flag = CVodeGetDky(p_->mem, t, 0, v);
+  N_VDestroy(v);
+  if (flag < 0) throw NumericalError(t, std::string("dense output failed: ") + CVodeGetReturnFlagName(flag));
+}
+
+void CvodesIntegrator::reinit(double t, const double* y) {
+  Impl& p = *p_;
+  std::memcpy(N_VGetArrayPointer(p.y), y, sizeof(double) * static_cast<size_t>(p.n));
+  p.check(CVodeReInit(p.mem, t, p.y), "CVodeReInit");
+  ++p.reinits;
+  t_ = t;
+}
+
+IntegratorStats CvodesIntegrator::stats() const {
+  IntegratorStats s;
+  void* m = p_->mem;
+  if (!m) return s;
+  CVodeGetNumSteps(m, &s.steps);
+  CVodeGetNumRhsEvals(m, &s.rhs_evals);
+  long lin_rhs = 0;
+  CVodeGetNumLinRhsEvals(m, &lin_rhs);
+  s.rhs_evals += lin_rhs;
+  CVodeGetNumJacEvals(m, &s.jac_evals);
+  CVodeGetNumNonlinSolvIters(m, &s.newton_iters);
+  CVodeGetNumNonlinSolvConvFails(m, &s.newton_fails);
+  CVodeGetNumErrTestFails(m, &s.error_test_fails);
+  CVodeGetLastStep(m, &s.last_step);
+  s.reinits = p_->reinits;
+  return s;
+}
+
+}  // namespace camber

@@ -1,0 +1,57 @@
+#pragma once
+// A small interface of our own around SUNDIALS CVODES (BDF, Newton iteration, dense direct
+// linear solver), so that the rest of Camber never touches SUNDIALS types.
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace camber {
+
+// An ODE ẏ = f(t, y). rhs() may throw NumericalError for a recoverable failure at a trial
+// state (CVODES then retries with a smaller step); any other exception is fatal.
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int size() const = 0;
+  virtual void rhs(double t, const double* y, double* ydot) = 0;
+};
+
+struct IntegratorOptions {
+  double rtol = 1e-7;
+  double atol = 1e-9;
+  double max_step = 0.0;     // 0: no limit [s]
+  double initial_step = 0.0; // 0: CVODES' estimate [s]
+  long max_steps = 500000;   // internal steps between two outputs
+  int max_order = 5;
+};
+
+struct IntegratorStats {
+  long steps = 0, rhs_evals = 0, jac_evals = 0, newton_iters = 0, newton_fails = 0,
+       error_test_fails = 0, reinits = 0;
+  double last_step = 0.0;
+};
+
+class CvodesIntegrator {
+ public:
+  CvodesIntegrator(OdeSystem& sys, const IntegratorOptions& opt);
+  ~CvodesIntegrator();
+  CvodesIntegrator(const CvodesIntegrator&) = delete;
+  CvodesIntegrator& operator=(const CvodesIntegrator&) = delete;
+
+  void init(double t0, const double* y0, double t_stop);
+  // One internal step towards t_stop; returns the time reached. Throws NumericalError.
+  double step();
+  // Dense output y(t) for t inside the last step.
+  void interpolate(double t, double* y) const;
+  // Restart from (t, y), e.g. after the state vector changed meaning (new coordinate partition).
+  void reinit(double t, const double* y);
+  double time() const { return t_; }
+  IntegratorStats stats() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> p_;
+  double t_ = 0.0;
+};
+
+}  // namespace camber

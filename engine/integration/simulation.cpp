@@ -1,0 +1,202 @@
+#include "engine/integration/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "engine/core/errors.hpp"
+#include "engine/forces/force_elements.hpp"
+
+namespace camber {
+
+void MultibodyOde::predict(double t) {
+  // Dependent coordinates start Newton from a first-order prediction off the last accepted
+  // state: one or two iterations suffice, and the solution stays on its assembly branch.
+  const double dt = t - t_acc_;
+  for (int k : d_.part.dep) d_.z(k) = z_acc_(k) + zd_acc_(k) * dt;
+}
+
+void MultibodyOde::kinematics(double t, const double* y) {
+  const auto& ind = d_.part.indep;
+  const size_t ni = ind.size();
+  for (size_t i = 0; i < ni; ++i) {
+    d_.z(ind[i]) = y[i];
+    d_.zd(ind[i]) = y[ni + i];
+  }
+  predict(t);
+  solvePosition(d_, t, so_);
+  solveVelocity(d_);
+}
+
+void MultibodyOde::evaluate(double t, const double* y) {
+  kinematics(t, y);
+  biasAccelerations(d_);
+  computeForces(d_);
+  solveDynamics(d_);
+  ++evals_;
+}
+
+void MultibodyOde::rhs(double t, const double* y, double* ydot) {
+  evaluate(t, y);
+  const size_t ni = d_.part.indep.size();
+  for (size_t i = 0; i < ni; ++i) {
+    ydot[i] = y[ni + i];
+    ydot[ni + i] = d_.zdd_i(static_cast<Eigen::Index>(i));
+  }
+}
+
+void MultibodyOde::accept() {
+  z_acc_ = d_.z;
+  zd_acc_ = d_.zd;
+  t_acc_ = d_.t;
+}
+
+void MultibodyOde::stateVector(std::vector<double>& y) const {
+  const auto& ind = d_.part.indep;
+  y.resize(2 * ind.size());
+  for (size_t i = 0; i < ind.size(); ++i) {
+    y[i] = d_.z(ind[i]);
+    y[ind.size() + i] = d_.zd(ind[i]);
+  }
+}
+
+const Channel* SimulationResult::find(const std::string& name) const {
+  for (const Channel& c : channels)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+ChannelRecorder::ChannelRecorder(const Model& m) : m_(&m) {}
+
+void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) const {
+  const Model& m = *m_;
+  std::vector<std::pair<std::string, std::string>> names;
+  std::vector<double> vals;
+  auto add = [&](std::string n, std::string u, double v) {
+    names.emplace_back(std::move(n), std::move(u));
+    vals.push_back(v);
+  };
+  auto unit = [&](int k, bool rate) {
+    const bool rot = m.nodes[static_cast<size_t>(k)].kind == Node::Kind::Revolute;
+    return std::string(rot ? (rate ? "rad/s" : "rad") : (rate ? "m/s" : "m"));
+  };
+  add("t", "s", d.t);
+  for (int k = 0; k < m.nq(); ++k) add("q." + m.coordName(k), unit(k, false), d.z(k));
+  for (int k = 0; k < m.nq(); ++k) add("qd." + m.coordName(k), unit(k, true), d.zd(k));
+  for (size_t b = 0; b < m.bodies.size(); ++b) {
+    const char* ax[3] = {"x", "y", "z"};
+    for (int i = 0; i < 3; ++i) add("pos." + m.bodies[b].name + "." + ax[i], "m", d.c[b](i));
+  }
+  for (size_t e = 0; e < m.forces.size(); ++e) {
+    const ForceElement& fe = m.forces[e];
+    if (fe.kind == ForceElement::Kind::AppliedForce || fe.kind == ForceElement::Kind::AppliedTorque) continue;
+    const ElementState<double> st = elementState(d, e);
+    const bool lin = fe.kind == ForceElement::Kind::PointSpringDamper ||
+                     (fe.kind == ForceElement::Kind::JointSpringDamper &&
+                      m.nodes[static_cast<size_t>(fe.coord)].kind == Node::Kind::Prismatic);
+    add("force." + fe.name + ".length", lin ? "m" : "rad", st.length);
+    add("force." + fe.name + ".force", lin ? "N" : "N m", st.force);
+  }
+  // Total linear and angular momentum (about the ground origin), ground axes.
+  Vec6<double> H = Vec6<double>::Zero();
+  for (size_t b = 0; b < m.bodies.size(); ++b) {
+    const int n = m.bodies[b].node;
+    if (n >= 0) H += bodyInertia(d.mass[b], d.c[b], d.J[b]) * d.Z[static_cast<size_t>(n)];
+  }
+  const char* ax[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) add(std::string("momentum.linear.") + ax[i], "kg m/s", H(i));
+  for (int i = 0; i < 3; ++i) add(std::string("momentum.angular.") + ax[i], "kg m²/s", H(3 + i));
+  const double T = kineticEnergy(d), V = potentialEnergy(d);
+  add("energy.kinetic", "J", T);
+  add("energy.potential", "J", V);
+  add("energy.total", "J", T + V);
+  double res = 0;
+  for (Eigen::Index i = 0; i < d.phi.size(); ++i) res += d.phi(i) * d.phi(i);
+  add("residual.position", "m", std::sqrt(res));
+  if (out.empty())
+    for (auto& [n, u] : names) out.push_back(Channel{n, u, {}});
+  for (size_t i = 0; i < vals.size(); ++i) out[i].values.push_back(vals[i]);
+}
+
+SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
+  if (!(opt.t_end > opt.t_start)) throw InputError("", "--t-end", "end time must be after the start time");
+  if (!(opt.dt_out > 0)) throw InputError("", "--dt-out", "output interval must be positive [s]");
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimulationResult res;
+  Data<double> d(m);
+  res.info = assemble(d, opt.t_start, opt.solver);
+  MultibodyOde ode(d, opt.solver);
+  ChannelRecorder rec(m);
+  // Initial output (positions and velocities consistent after assembly).
+  ode.evaluate(opt.t_start, [&] { std::vector<double> y; ode.stateVector(y); return y; }().data());
+  rec.record(d, res.channels);
+  double ref_rcond = d.part.rcond;
+
+  std::vector<double> y, yout(static_cast<size_t>(ode.size()));
+  ode.stateVector(y);
+  CvodesIntegrator cv(ode, opt.integrator);
+  cv.init(opt.t_start, y.data(), opt.t_end);
+  long out_index = 1;
+  const long n_out = static_cast<long>(std::floor((opt.t_end - opt.t_start) / opt.dt_out + 1e-9));
+  auto out_time = [&](long i) { return std::min(opt.t_end, opt.t_start + static_cast<double>(i) * opt.dt_out); };
+  bool end_out = false;
+  int collapsed = 0;
+  while (out_index <= n_out || !end_out) {
+    const double t = cv.step();
+    // Guard against a collapsed step size (CVODES keeps stepping in place near a configuration
+    // where the equations are singular to working precision).
+    const double h = cv.stats().last_step;
+    collapsed = h < 1e-12 * std::max(1.0, std::abs(t)) ? collapsed + 1 : 0;
+    if (collapsed > 200)
+      throw NumericalError(t, "integrator step size collapsed to " + num(h) +
+                                  " s; the reciprocal condition number of the dependent constraint block is " +
+                                  num(partitionQuality(d)) +
+                                  " (a singular configuration of the mechanism, or tolerances finer than "
+                                  "its equations can be evaluated there: loosen --rtol)");
+    // Outputs inside the step just taken, by dense interpolation.
+    while (out_index <= n_out && out_time(out_index) <= t + 1e-12) {
+      cv.interpolate(out_time(out_index), yout.data());
+      ode.kinematics(out_time(out_index), yout.data());
+      rec.record(d, res.channels);
+      ++out_index;
+    }
+    if (t >= opt.t_end - 1e-12) {
+      // A final output at t_end when dt_out does not divide the interval.
+      if (std::abs(res.channels[0].values.back() - opt.t_end) > 1e-9) {
+        cv.interpolate(opt.t_end, yout.data());
+        ode.kinematics(opt.t_end, yout.data());
+        rec.record(d, res.channels);
+      }
+      end_out = true;
+      break;
+    }
+    // Accept the step: predictor base for the dependent coordinates, partition health check.
+    cv.interpolate(t, yout.data());
+    ode.kinematics(t, yout.data());
+    ode.accept();
+    if (!d.part.rows.empty()) {
+      const double q = partitionQuality(d);
+      if (q < opt.repartition_ratio * ref_rcond) {
+        Partition np = choosePartition(m, d.phi_z, static_cast<int>(d.part.rows.size()));
+        if (np.rcond > 2.0 * q && (np.dep != d.part.dep || np.rows != d.part.rows)) {
+          d.part = np;
+          solvePosition(d, t, opt.solver);
+          solveVelocity(d);
+          ode.accept();
+          ode.stateVector(y);
+          cv.reinit(t, y.data());
+          ++res.repartitions;
+        }
+        ref_rcond = np.rcond;
+      }
+    }
+  }
+  for (double r : res.find("residual.position")->values) res.max_position_residual = std::max(res.max_position_residual, r);
+  res.stats = cv.stats();
+  res.rhs_evaluations = ode.evaluations();
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace camber

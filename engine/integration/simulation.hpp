@@ -1,0 +1,76 @@
+#pragma once
+// Forward dynamics of a model: the state y = [z_i; ż_i] (independent coordinates and rates)
+// integrated by CVODES; dependent coordinates from the position problem at every evaluation;
+// coordinate partition re-chosen when the dependent block of Φ_z degrades.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/integration/cvodes_integrator.hpp"
+#include "engine/multibody/partition.hpp"
+
+namespace camber {
+
+// The equations of motion as an OdeSystem on the current partition of `d`.
+class MultibodyOde : public OdeSystem {
+ public:
+  MultibodyOde(Data<double>& d, SolverOptions so) : d_(d), so_(so) { accept(); }
+  int size() const override { return 2 * static_cast<int>(d_.part.indep.size()); }
+  void rhs(double t, const double* y, double* ydot) override;
+  // Evaluate positions and velocities only (no dynamics) at (t, y).
+  void kinematics(double t, const double* y);
+  // Full evaluation at (t, y) (accelerations too).
+  void evaluate(double t, const double* y);
+  // Remember the current state as the predictor base for the dependent coordinates.
+  void accept();
+  void stateVector(std::vector<double>& y) const;
+  long evaluations() const { return evals_; }
+
+ private:
+  void predict(double t);
+  Data<double>& d_;
+  SolverOptions so_;
+  VecX<double> z_acc_, zd_acc_;
+  double t_acc_ = 0.0;
+  long evals_ = 0;
+};
+
+struct SimulationOptions {
+  double t_start = 0.0, t_end = 1.0, dt_out = 0.01;
+  IntegratorOptions integrator;
+  SolverOptions solver;
+  double repartition_ratio = 0.1;  // re-choose when rcond(Φ_d) falls below this × its value at choice
+};
+
+// One output channel: a name (see docs/model-format.md for the naming), unit, and values.
+struct Channel {
+  std::string name, unit;
+  std::vector<double> values;
+};
+
+struct SimulationResult {
+  std::vector<Channel> channels;  // channels[0] is time
+  PartitionInfo info;
+  IntegratorStats stats;
+  long repartitions = 0;
+  long rhs_evaluations = 0;
+  double wall_seconds = 0.0;
+  double max_position_residual = 0.0;
+  const Channel* find(const std::string& name) const;
+};
+
+// Channels for the current state of `d` (kinematics done): appended to `out` on first call.
+class ChannelRecorder {
+ public:
+  explicit ChannelRecorder(const Model& m);
+  void record(const Data<double>& d, std::vector<Channel>& out) const;
+
+ private:
+  const Model* m_;
+};
+
+// Assemble at t_start and integrate to t_end, recording channels every dt_out.
+// Throws InputError (assembly) or NumericalError (with the time and cause).
+SimulationResult simulate(const Model& m, const SimulationOptions& opt);
+
+}  // namespace camber

@@ -1,0 +1,133 @@
+#include "engine/io/json_reader.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace camber {
+
+nlohmann::json JsonIn::parseFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // Convert the byte offset into a line and column.
+    size_t line = 1, col = 1;
+    for (size_t i = 0; i < e.byte && i < text.size(); ++i) {
+      if (text[i] == '\n') { ++line; col = 1; } else { ++col; }
+    }
+    throw InputError(path, "line " + std::to_string(line) + ", column " + std::to_string(col),
+                     std::string("invalid JSON: ") + e.what());
+  }
+}
+
+void JsonIn::fail(const std::string& what) const {
+  throw InputError(file_, ptr_.empty() ? "/" : ptr_, what);
+}
+
+bool JsonIn::has(const std::string& key) const { return j_->is_object() && j_->contains(key); }
+
+JsonIn JsonIn::operator[](const std::string& key) const {
+  requireObject();
+  auto it = j_->find(key);
+  if (it == j_->end()) fail("missing required member \"" + key + "\"");
+  return JsonIn(*it, file_, ptr_ + "/" + key);
+}
+
+JsonIn JsonIn::at(size_t i) const {
+  requireArray();
+  if (i >= j_->size()) fail("index " + std::to_string(i) + " out of range");
+  return JsonIn((*j_)[i], file_, ptr_ + "/" + std::to_string(i));
+}
+
+size_t JsonIn::size() const {
+  requireArray();
+  return j_->size();
+}
+
+void JsonIn::requireObject() const {
+  if (!j_->is_object()) fail(std::string("expected an object, found ") + j_->type_name());
+}
+void JsonIn::requireArray() const {
+  if (!j_->is_array()) fail(std::string("expected an array, found ") + j_->type_name());
+}
+
+void JsonIn::allowKeys(std::initializer_list<const char*> allowed) const {
+  requireObject();
+  for (auto it = j_->begin(); it != j_->end(); ++it) {
+    bool ok = false;
+    for (const char* a : allowed) ok = ok || it.key() == a;
+    if (!ok) {
+      std::string list;
+      for (const char* a : allowed) list += std::string(list.empty() ? "" : ", ") + a;
+      throw InputError(file_, ptr_ + "/" + it.key(),
+                       "unknown member \"" + it.key() + "\" (allowed here: " + list + ")");
+    }
+  }
+}
+
+double JsonIn::number() const {
+  if (!j_->is_number()) fail(std::string("expected a number, found ") + j_->type_name());
+  const double v = j_->get<double>();
+  if (!std::isfinite(v)) fail("expected a finite number");
+  return v;
+}
+
+double JsonIn::positive() const {
+  const double v = number();
+  if (!(v > 0)) fail("expected a positive number, found " + std::to_string(v));
+  return v;
+}
+
+std::string JsonIn::string() const {
+  if (!j_->is_string()) fail(std::string("expected a string, found ") + j_->type_name());
+  return j_->get<std::string>();
+}
+
+bool JsonIn::boolean() const {
+  if (!j_->is_boolean()) fail(std::string("expected true or false, found ") + j_->type_name());
+  return j_->get<bool>();
+}
+
+Real JsonIn::real(const Model& m) const {
+  if (j_->is_string()) {
+    const std::string s = j_->get<std::string>();
+    if (s.empty() || s[0] != '$')
+      fail("expected a number or a parameter reference \"$name\", found \"" + s + "\"");
+    const int p = m.findParameter(s.substr(1));
+    if (p < 0) fail("unknown parameter \"" + s.substr(1) + "\" (declare it under /parameters)");
+    return Real{m.parameters[static_cast<size_t>(p)].value, p};
+  }
+  if (!j_->is_number())
+    fail(std::string("expected a number or a parameter reference \"$name\", found ") + j_->type_name());
+  return Real{number(), -1};
+}
+
+Real3 JsonIn::real3(const Model& m) const {
+  requireArray();
+  if (j_->size() != 3) fail("expected an array of 3 numbers [x, y, z], found " + std::to_string(j_->size()) + " elements");
+  return {at(0).real(m), at(1).real(m), at(2).real(m)};
+}
+
+double JsonIn::constant(const Model* m) const {
+  if (m && j_->is_string()) return real(*m).value;
+  return number();
+}
+
+Eigen::Vector3d JsonIn::vec3(const Model* m) const {
+  requireArray();
+  if (j_->size() != 3) fail("expected an array of 3 numbers [x, y, z], found " + std::to_string(j_->size()) + " elements");
+  return {at(0).constant(m), at(1).constant(m), at(2).constant(m)};
+}
+
+Eigen::Vector3d JsonIn::unitVec3(const Model* m) const {
+  const Eigen::Vector3d v = vec3(m);
+  if (v.norm() < 1e-12) fail("expected a non-zero direction vector");
+  return v.normalized();
+}
+
+}  // namespace camber

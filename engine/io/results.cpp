@@ -1,0 +1,50 @@
+#include "engine/io/results.hpp"
+
+#include <iomanip>
+#include <nlohmann/json.hpp>
+
+#include "engine/core/errors.hpp"
+#include "engine/io/atomic_file.hpp"
+
+namespace camber {
+
+void writeResultsCsv(const std::string& path, const SimulationResult& r) {
+  writeFileAtomically(path, [&](std::ostream& os) {
+    for (size_t c = 0; c < r.channels.size(); ++c) os << (c ? "," : "") << r.channels[c].name;
+    os << '\n' << std::setprecision(12);
+    const size_t n = r.channels.empty() ? 0 : r.channels[0].values.size();
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t c = 0; c < r.channels.size(); ++c) os << (c ? "," : "") << r.channels[c].values[i];
+      os << '\n';
+    }
+  });
+}
+
+void writeResultsJson(const std::string& path, const Model& m, const SimulationResult& r) {
+  nlohmann::json j;
+  j["model"] = m.name;
+  j["summary"] = {{"degrees_of_freedom", r.info.dof()},
+                  {"coordinates", r.info.coordinates},
+                  {"redundant_constraints", r.info.redundant()},
+                  {"steps", r.stats.steps},
+                  {"rhs_evaluations", r.rhs_evaluations},
+                  {"repartitions", r.repartitions},
+                  {"max_position_residual", r.max_position_residual},
+                  {"wall_seconds", r.wall_seconds}};
+  nlohmann::json ch = nlohmann::json::array();
+  for (const Channel& c : r.channels) ch.push_back({{"name", c.name}, {"unit", c.unit}, {"values", c.values}});
+  j["channels"] = ch;
+  writeFileAtomically(path, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
+}
+
+void writeResults(const std::string& path, const Model& m, const SimulationResult& r) {
+  auto ends = [&](const char* s) {
+    const std::string e(s);
+    return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
+  };
+  if (ends(".csv")) writeResultsCsv(path, r);
+  else if (ends(".json")) writeResultsJson(path, m, r);
+  else throw InputError(path, "--out", "output file must end in .csv or .json");
+}
+
+}  // namespace camber

@@ -1,0 +1,156 @@
+#pragma once
+// The constant description of a multibody system: bodies, joints expanded into elementary
+// mobilities ("nodes" of the open tree), loop-closure constraints, force elements, drivers and
+// named parameters. It is built once by the loader (engine/io/model_loader) and never changed
+// during an evaluation; every evaluation works in a separate mutable workspace (Data<S>).
+//
+// Geometry convention: every point and direction in the model is given in ground axes at the
+// reference configuration, where all joint coordinates are zero ("hardpoint" style, as vehicle
+// data are published). Hence the local frame of every node coincides with ground at the
+// reference configuration, and body-fixed data need no transformation before use.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace camber {
+
+// A numeric model value: a constant, or a reference to a named parameter (the one way values
+// enter the model, so that later stages can differentiate with respect to them).
+struct Real {
+  double value = 0.0;  // value at load time (the parameter's value when param >= 0)
+  int param = -1;      // index into Model::parameters, or -1 for a constant
+};
+using Real3 = std::array<Real, 3>;
+
+struct Parameter {
+  std::string name, unit, description;
+  double value = 0.0;
+  double lower = 0.0, upper = 0.0;  // bounds for normalisation and optimisation
+};
+
+// A scalar function of time (drivers, applied loads). Its numeric data may be parameters.
+struct TimeFunction {
+  enum class Kind { Constant, Ramp, Sine, Table } kind = Kind::Constant;
+  // Constant: a. Ramp: from a at t <= t0 to b at t >= t0 + duration, quintic smoothstep
+  // (C2: continuous velocity and acceleration). Sine: a + b sin(2π f (t - t0)) for t >= t0.
+  Real a, b, t0, duration, frequency;
+  // Table: (t_i, v_i) with linear or natural-cubic-spline interpolation, constant beyond ends.
+  std::vector<double> times, values;
+  bool cubic = false;
+  std::vector<double> spline_m;  // second derivatives of the natural cubic spline
+};
+
+struct Shape {
+  enum class Kind { None, Box, Cylinder, Sphere } kind = Kind::None;
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();  // box: lengths; cylinder: radius, length; sphere: radius
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // cylinder axis
+};
+
+struct Body {
+  std::string name;
+  Real mass;
+  Real3 com;                   // centre of mass, reference configuration [m]
+  std::array<Real, 6> inertia; // about the com, ground axes at reference: Ixx Iyy Izz Ixy Ixz Iyz [kg m²]
+  int node = -1;               // tree node the body moves with (-1: fixed to ground)
+  int joint = -1;              // the joint that attaches it to its parent (-1 for ground)
+  Shape shape;
+};
+
+// One elementary mobility of the open tree: a rotation about, or a translation along, an axis
+// fixed in the parent node. Node k carries joint coordinate z[k]; parents come first.
+struct Node {
+  enum class Kind { Revolute, Prismatic } kind = Kind::Revolute;
+  int parent = -1;                       // parent node, -1 = ground
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit axis, parent-node frame
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  // point on a rotation axis, parent-node frame
+  int joint = -1;                        // user joint this mobility belongs to
+  std::vector<int> path;                 // this node and all its ancestors, root last
+};
+
+enum class JointType { Revolute, Prismatic, Cylindrical, Spherical, Universal, Free, Rigid };
+
+struct Joint {
+  std::string name;
+  JointType type = JointType::Revolute;
+  int parent = -1, child = -1;           // body indices, -1 = ground
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();  // columns: joint x, y, z (z = axis)
+  bool cut = false;                      // closes a loop: becomes constraint equations
+  std::vector<int> coords;               // coordinates (= nodes) of a tree joint
+  std::vector<std::string> coord_names;
+  std::vector<Real> initial, initial_rate;
+};
+
+// A geometric constraint primitive between tree nodes (a, b, c; -1 = ground). Every loop
+// closure is a set of these rows.
+struct ConstraintRow {
+  enum class Kind {
+    PointAlong,  // (P_b - P_a) · n_c = 0, n_c a unit vector fixed in node c
+    Dot,         // u_a · v_b - value = 0
+    Distance     // ½ (|P_b - P_a|² - L²) = 0
+  } kind = Kind::PointAlong;
+  int a = -1, b = -1, c = -1;
+  Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero(), u = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero();  // points / vectors in the nodes' frames (reference axes)
+  Real length;                   // Distance only
+  double value = 0.0;            // Dot only
+  int source = -1;               // index into Model::constraints
+};
+
+struct Constraint {
+  std::string name;
+  std::string kind;  // "cut revolute", "distance", ...
+  int first_row = 0, rows = 0;
+};
+
+struct Driver {
+  int coord = -1;
+  TimeFunction f;
+  std::string name;
+};
+
+struct ForceElement {
+  enum class Kind {
+    PointSpringDamper,  // linear spring with free length + linear or tabulated damper
+    JointSpringDamper,  // on one joint coordinate
+    TorsionSpring,      // relative rotation of two bodies about an axis
+    AppliedForce,       // force vector (function of time) on a body point
+    AppliedTorque       // torque vector (function of time) on a body
+  } kind = Kind::PointSpringDamper;
+  std::string name;
+  int body_a = -1, body_b = -1;        // body indices (-1 ground)
+  Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX(), ref = Eigen::Vector3d::UnitY();
+  Real stiffness, free_length, damping, preload;
+  std::vector<double> damper_v, damper_f;  // tabulated damper force(velocity), if not empty
+  int coord = -1;                          // JointSpringDamper
+  TimeFunction fx, fy, fz;                 // applied load components, ground axes
+  bool body_axes = false;                  // applied load components in body axes
+};
+
+struct Model {
+  std::string name, file;
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
+  Real3 gravity_real;
+  std::vector<Parameter> parameters;
+  std::vector<Body> bodies;
+  std::vector<Joint> joints;
+  std::vector<Node> nodes;  // one per joint coordinate, parents first
+  std::vector<Constraint> constraints;
+  std::vector<ConstraintRow> rows;
+  std::vector<Driver> drivers;
+  std::vector<ForceElement> forces;
+  std::vector<int> driven;  // driven[k] = driver index of coordinate k, or -1
+
+  int nq() const { return static_cast<int>(nodes.size()); }
+  int ncons() const { return static_cast<int>(rows.size()); }
+  int findBody(const std::string& n) const;
+  int findParameter(const std::string& n) const;
+  std::string coordName(int k) const;  // "<joint>.<coordinate>"
+  // Set a named parameter's value (and every Real that refers to it).
+  void setParameter(int index, double value);
+};
+
+}  // namespace camber

@@ -1,0 +1,76 @@
+#pragma once
+// Mutable workspace of one evaluation of the equations of motion, templated on the scalar.
+// Everything an evaluation writes lives here; the Model stays constant. One Data per thread.
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "engine/model/model.hpp"
+#include "engine/multibody/spatial.hpp"
+
+namespace camber {
+
+// Partition of the joint coordinates for the second velocity transformation:
+// driven (prescribed by a function of time), dependent (solved from the closure constraints)
+// and independent (integrated). `rows` are the linearly independent constraint rows;
+// the others are redundant and left out (Bricard's mechanism).
+struct Partition {
+  std::vector<int> indep, dep, driven, rows;
+  double rcond = 1.0;  // reciprocal condition estimate of Φ_d when chosen
+};
+
+template <class S>
+struct Data {
+  explicit Data(const Model& m);
+
+  const Model* model;
+  std::vector<S> params;  // current parameter values (AD: the independent variables)
+  Partition part;
+
+  // Resolved per-body constants (from Reals), set by resolveConstants().
+  std::vector<S> mass;
+  std::vector<Vec3<S>> com_local;
+  std::vector<Mat3<S>> inertia_local;
+  Vec3<S> gravity;
+
+  // Joint coordinates, their rates and accelerations (all n of them).
+  double t = 0.0;
+  VecX<S> z, zd, zdd;
+
+  // Position stage: node poses (x_ground = R x_ref + p) and joint screw axes b = [r × u; u].
+  std::vector<Mat3<S>> R;
+  std::vector<Vec3<S>> p;
+  std::vector<Vec6<S>> b;
+  // Velocity stage: node velocities Z = [ṡ; ω]; accelerations with z̈ = 0 (bias).
+  std::vector<Vec6<S>> Z, A0;
+  // Body quantities at the current position: com and inertia about it, ground axes.
+  std::vector<Vec3<S>> c;
+  std::vector<Mat3<S>> J;
+  // Constraints: values, Jacobian Φ_z, and Φ̈ at z̈ = 0 (the acceleration bias).
+  VecX<S> phi, phi_bias;
+  MatX<S> phi_z;
+  Eigen::PartialPivLU<MatX<S>> lu_dep;  // factorization of Φ_d (selected rows × dependent)
+  int newton_iterations = 0;
+
+  // Force stage: Cartesian forces per body [f; n_O] (moment about the ground origin), and
+  // generalized forces applied directly to joint coordinates.
+  std::vector<Vec6<S>> F;
+  VecX<S> Qjoint;
+
+  // Dynamics stage: tree mass matrix and force vector, velocity transformation z' = R z'_i + k,
+  // and Maggi's reduced system M̂ z̈_i = Q̂.
+  std::vector<Mat6<S>> Mbar;
+  std::vector<Vec6<S>> Fbar;
+  MatX<S> Mz, Rt, Mhat;
+  VecX<S> Qz, kvec, Qhat, zdd_i;
+  Eigen::LLT<MatX<S>> llt;
+
+  S val(const Real& r) const { return r.param >= 0 ? params[static_cast<size_t>(r.param)] : S(r.value); }
+  Vec3<S> val(const Real3& r) const { return Vec3<S>(val(r[0]), val(r[1]), val(r[2])); }
+};
+
+// Copy the model's parameter values into data.params and resolve per-body constants.
+template <class S> void resetParameters(Data<S>& d);
+template <class S> void resolveConstants(Data<S>& d);
+
+}  // namespace camber

@@ -1,0 +1,75 @@
+#pragma once
+// The double-step semi-recursive formulation (García de Jalón, Callejo, Hidalgo, "Efficient
+// solution of Maggi's equations", J. Comput. Nonlinear Dynam. 7:021003, 2012), in stages:
+//
+//   position    node poses and joint axes from z (base to tip); closure Φ(z) = 0 solved for the
+//               dependent coordinates by Newton–Raphson;
+//   velocity    ż_d = -Φ_d⁻¹ (Φ_i ż_i + Φ_k ż_k); body velocities Z_k = Z_parent + b_k ż_k
+//               (first velocity transformation, base to tip);
+//   forces      Cartesian body forces and joint generalized forces (engine/forces);
+//   dynamics    composite inertias and forces accumulated tip to base, tree mass matrix
+//               M_ij = b_iᵀ M̄_j b_j, second velocity transformation ż = R ż_i,
+//               and Maggi's equations Rᵀ M R z̈_i = Rᵀ (Q - M k)   (paper eq. 1), solved by
+//               Cholesky.
+//
+// Every function takes (const Model&, Data<S>&); all results are written into Data.
+#include "engine/multibody/data.hpp"
+
+namespace camber {
+
+struct SolverOptions {
+  double position_tol = 1e-12;  // ‖Φ‖∞ at convergence of the position problem
+  int position_max_iter = 30;
+};
+
+// Position stage: node poses R, p and screw axes b from d.z (no constraint solving).
+template <class S> void positionKinematics(Data<S>& d);
+// Constraint values (and Jacobian Φ_z when `jacobian`) at the current position.
+template <class S> void evaluateConstraints(Data<S>& d, bool jacobian);
+// Set driven coordinates at time t, then solve Φ(z) = 0 for the dependent coordinates,
+// starting from the dependent values already in d.z. Throws NumericalError on failure.
+template <class S> void solvePosition(Data<S>& d, double t, const SolverOptions& o = {});
+// Velocity stage: driven and dependent rates from the independent ones; body velocities.
+template <class S> void solveVelocity(Data<S>& d);
+// Bias accelerations (z̈ = 0) of the nodes and Φ̈ at z̈ = 0.
+template <class S> void biasAccelerations(Data<S>& d);
+// Dynamics stage: Maggi's equations for z̈_i, then all z̈. Needs d.F and d.Qjoint.
+template <class S> void solveDynamics(Data<S>& d);
+
+// The whole right-hand side: positions (independent ones given), velocities (independent
+// given), forces, accelerations. On return d.z, d.zd, d.zdd hold the full state.
+template <class S>
+void evaluateMotion(Data<S>& d, double t, const S* z_indep, const S* zd_indep,
+                    const SolverOptions& o = {});
+
+// Mechanical energy at the current position and velocity (after solveVelocity).
+struct Energy {
+  double kinetic = 0, potential = 0;
+  double total() const { return kinetic + potential; }
+};
+template <class S> S kineticEnergy(const Data<S>& d);
+// 6×6 inertia of a body about the ground origin for Z = [ṡ; ω] (kinetic energy ½ ZᵀMZ).
+template <class S> Mat6<S> bodyInertia(const S& mass, const Vec3<S>& c, const Mat3<S>& JG);
+
+// Ground position / velocity of a point given in the reference frame of node n.
+template <class S>
+Vec3<S> worldPoint(const Data<S>& d, int n, const Vec3<S>& P) {
+  return n < 0 ? P : Vec3<S>(d.R[static_cast<size_t>(n)] * P + d.p[static_cast<size_t>(n)]);
+}
+template <class S>
+Vec3<S> worldVector(const Data<S>& d, int n, const Vec3<S>& u) {
+  return n < 0 ? u : Vec3<S>(d.R[static_cast<size_t>(n)] * u);
+}
+template <class S>
+Vec3<S> pointVelocity(const Data<S>& d, int n, const Vec3<S>& Pw) {
+  if (n < 0) return Vec3<S>::Zero();
+  const Vec6<S>& Z = d.Z[static_cast<size_t>(n)];
+  return Z.template head<3>() + Z.template tail<3>().cross(Pw);
+}
+template <class S>
+Vec3<S> angularVelocity(const Data<S>& d, int n) {
+  if (n < 0) return Vec3<S>::Zero();
+  return d.Z[static_cast<size_t>(n)].template tail<3>();
+}
+
+}  // namespace camber

@@ -1,0 +1,438 @@
+#pragma once
+// Implementation of the semi-recursive stages (see semi_recursive.hpp for the notation).
+#include <cmath>
+#include <type_traits>
+
+#include "engine/core/errors.hpp"
+#include "engine/core/scalar.hpp"
+#include "engine/forces/force_elements.hpp"
+#include "engine/model/time_function.hpp"
+#include "engine/multibody/semi_recursive.hpp"
+
+namespace camber {
+
+template <class S>
+Data<S>::Data(const Model& m) : model(&m) {
+  const size_t n = m.nodes.size(), nb = m.bodies.size();
+  const Eigen::Index ni = static_cast<Eigen::Index>(n), mc = static_cast<Eigen::Index>(m.rows.size());
+  z = VecX<S>::Zero(ni);
+  zd = VecX<S>::Zero(ni);
+  zdd = VecX<S>::Zero(ni);
+  R.assign(n, Mat3<S>::Identity());
+  p.assign(n, Vec3<S>::Zero());
+  b.assign(n, Vec6<S>::Zero());
+  Z.assign(n, Vec6<S>::Zero());
+  A0.assign(n, Vec6<S>::Zero());
+  Mbar.assign(n, Mat6<S>::Zero());
+  Fbar.assign(n, Vec6<S>::Zero());
+  c.assign(nb, Vec3<S>::Zero());
+  J.assign(nb, Mat3<S>::Zero());
+  F.assign(nb, Vec6<S>::Zero());
+  Qjoint = VecX<S>::Zero(ni);
+  phi = VecX<S>::Zero(mc);
+  phi_bias = VecX<S>::Zero(mc);
+  phi_z = MatX<S>::Zero(mc, ni);
+  Mz = MatX<S>::Zero(ni, ni);
+  Qz = VecX<S>::Zero(ni);
+  kvec = VecX<S>::Zero(ni);
+  resetParameters(*this);
+  // Default partition: every non-driven coordinate independent, no constraint rows.
+  for (int k = 0; k < m.nq(); ++k) {
+    if (m.driven[static_cast<size_t>(k)] >= 0) part.driven.push_back(k);
+    else part.indep.push_back(k);
+  }
+}
+
+template <class S>
+void resetParameters(Data<S>& d) {
+  d.params.clear();
+  for (const Parameter& p : d.model->parameters) d.params.push_back(S(p.value));
+  resolveConstants(d);
+}
+
+template <class S>
+void resolveConstants(Data<S>& d) {
+  const Model& m = *d.model;
+  d.mass.clear();
+  d.com_local.clear();
+  d.inertia_local.clear();
+  for (const Body& bd : m.bodies) {
+    d.mass.push_back(d.val(bd.mass));
+    d.com_local.push_back(d.val(bd.com));
+    const auto& I = bd.inertia;
+    Mat3<S> J;
+    J << d.val(I[0]), d.val(I[3]), d.val(I[4]), d.val(I[3]), d.val(I[1]), d.val(I[5]), d.val(I[4]),
+        d.val(I[5]), d.val(I[2]);
+    d.inertia_local.push_back(J);
+  }
+  d.gravity = d.val(m.gravity_real);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Position stage
+// ---------------------------------------------------------------------------------------------
+template <class S>
+void positionKinematics(Data<S>& d) {
+  const Model& m = *d.model;
+  for (size_t k = 0; k < m.nodes.size(); ++k) {
+    const Node& nd = m.nodes[k];
+    // Parent pose (ground: identity).
+    const bool root = nd.parent < 0;
+    const size_t pk = root ? 0 : static_cast<size_t>(nd.parent);
+    const Mat3<S> Rp = root ? Mat3<S>::Identity() : d.R[pk];
+    const Vec3<S> pp = root ? Vec3<S>::Zero() : d.p[pk];
+    const Vec3<S> a = nd.axis.cast<S>();
+    const Vec3<S> u = Rp * a;  // joint axis in ground
+    if (nd.kind == Node::Kind::Revolute) {
+      // Rotation about the axis through `point`: x_parent = Rot (x - r) + r.
+      const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
+      const Vec3<S> r = nd.point.cast<S>();
+      d.R[k] = Rp * Rot;
+      d.p[k] = pp + Rp * (r - Rot * r);
+      const Vec3<S> rg = Rp * r + pp;
+      d.b[k] << rg.cross(u), u;  // b = [r × u; u]
+    } else {
+      d.R[k] = Rp;
+      d.p[k] = pp + u * d.z(static_cast<Eigen::Index>(k));
+      d.b[k] << u, Vec3<S>::Zero();  // b = [u; 0]
+    }
+  }
+  // Body centres of mass and inertias in ground axes.
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    const int n = m.bodies[i].node;
+    d.c[i] = worldPoint(d, n, d.com_local[i]);
+    d.J[i] = n < 0 ? d.inertia_local[i]
+                   : Mat3<S>(d.R[static_cast<size_t>(n)] * d.inertia_local[i] *
+                             d.R[static_cast<size_t>(n)].transpose());
+  }
+}
+
+// Adds j · b_k to row r of Φ_z for every node k on the path of node n to the root.
+template <class S>
+void addJacobianRow(Data<S>& d, Eigen::Index r, int n, const Vec6<S>& j) {
+  if (n < 0) return;
+  for (int k : d.model->nodes[static_cast<size_t>(n)].path)
+    d.phi_z(r, k) += j.dot(d.b[static_cast<size_t>(k)]);
+}
+
+template <class S>
+void evaluateConstraints(Data<S>& d, bool jacobian) {
+  const Model& m = *d.model;
+  if (jacobian) d.phi_z.setZero();
+  for (size_t i = 0; i < m.rows.size(); ++i) {
+    const ConstraintRow& cr = m.rows[i];
+    const Eigen::Index r = static_cast<Eigen::Index>(i);
+    Vec6<S> ja, jb, jc;
+    switch (cr.kind) {
+      case ConstraintRow::Kind::PointAlong: {
+        // Φ = (P_b - P_a) · n_c;  Φ̇ = (v_b - v_a)·n + d·(ω_c × n).
+        const Vec3<S> Pa = worldPoint(d, cr.a, Vec3<S>(cr.pa.cast<S>()));
+        const Vec3<S> Pb = worldPoint(d, cr.b, Vec3<S>(cr.pb.cast<S>()));
+        const Vec3<S> n = worldVector(d, cr.c, Vec3<S>(cr.u.cast<S>()));
+        const Vec3<S> dv = Pb - Pa;
+        d.phi(r) = dv.dot(n);
+        if (!jacobian) break;
+        ja << -n, -Pa.cross(n);
+        jb << n, Pb.cross(n);
+        jc << Vec3<S>::Zero(), n.cross(dv);
+        addJacobianRow(d, r, cr.a, ja);
+        addJacobianRow(d, r, cr.b, jb);
+        addJacobianRow(d, r, cr.c, jc);
+        break;
+      }
+      case ConstraintRow::Kind::Dot: {
+        // Φ = u_a · v_b - value;  Φ̇ = ω_a·(u × v) + ω_b·(v × u).
+        const Vec3<S> u = worldVector(d, cr.a, Vec3<S>(cr.u.cast<S>()));
+        const Vec3<S> v = worldVector(d, cr.b, Vec3<S>(cr.v.cast<S>()));
+        d.phi(r) = u.dot(v) - S(cr.value);
+        if (!jacobian) break;
+        ja << Vec3<S>::Zero(), u.cross(v);
+        jb << Vec3<S>::Zero(), v.cross(u);
+        addJacobianRow(d, r, cr.a, ja);
+        addJacobianRow(d, r, cr.b, jb);
+        break;
+      }
+      case ConstraintRow::Kind::Distance: {
+        // Φ = ½(|P_b - P_a|² - L²);  Φ̇ = d · (v_b - v_a).
+        const Vec3<S> Pa = worldPoint(d, cr.a, Vec3<S>(cr.pa.cast<S>()));
+        const Vec3<S> Pb = worldPoint(d, cr.b, Vec3<S>(cr.pb.cast<S>()));
+        const Vec3<S> dv = Pb - Pa;
+        const S L = d.val(cr.length);
+        d.phi(r) = S(0.5) * (dv.dot(dv) - L * L);
+        if (!jacobian) break;
+        ja << -dv, -Pa.cross(dv);
+        jb << dv, Pb.cross(dv);
+        addJacobianRow(d, r, cr.a, ja);
+        addJacobianRow(d, r, cr.b, jb);
+        break;
+      }
+    }
+  }
+}
+
+template <class S>
+void setDriven(Data<S>& d, double t) {
+  const Model& m = *d.model;
+  for (int k : d.part.driven) {
+    const Driver& dr = m.drivers[static_cast<size_t>(m.driven[static_cast<size_t>(k)])];
+    const TimeValue<S> v = evaluate<S>(dr.f, t, [&](const Real& r) { return d.val(r); });
+    d.z(k) = v.f;
+    d.zd(k) = v.df;
+    d.zdd(k) = v.ddf;
+  }
+}
+
+template <class S>
+void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
+  d.t = t;
+  setDriven(d, t);
+  const auto& rows = d.part.rows;
+  const auto& dep = d.part.dep;
+  const Eigen::Index nr = static_cast<Eigen::Index>(rows.size());
+  if (nr == 0) {
+    positionKinematics(d);
+    return;
+  }
+  MatX<S> Jd(nr, nr);
+  VecX<S> res(nr);
+  // Newton–Raphson on the dependent coordinates. For AD scalars at least one correction is
+  // taken in S so that derivatives of the converged solution propagate exactly.
+  constexpr bool plain = std::is_same_v<S, double>;
+  for (int it = 0;; ++it) {
+    positionKinematics(d);
+    evaluateConstraints(d, true);
+    double err = 0;
+    for (Eigen::Index i = 0; i < nr; ++i) {
+      res(i) = d.phi(rows[static_cast<size_t>(i)]);
+      err = std::max(err, std::abs(value(res(i))));
+    }
+    for (Eigen::Index i = 0; i < nr; ++i)
+      for (Eigen::Index j = 0; j < nr; ++j) Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
+    d.lu_dep.compute(Jd);
+    d.newton_iterations = it;
+    if (err <= o.position_tol && (plain || it > 0)) break;
+    if (!std::isfinite(err) || it >= o.position_max_iter)
+      throw NumericalError(t, "position problem did not converge: closure residual " +
+                                  num(err) + " after " + std::to_string(it) +
+                                  " Newton iterations (configuration near a lock-up or a branch "
+                                  "point of the mechanism)");
+    const VecX<S> dz = d.lu_dep.solve(res);
+    for (Eigen::Index j = 0; j < nr; ++j) d.z(dep[static_cast<size_t>(j)]) -= dz(j);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Velocity stage
+// ---------------------------------------------------------------------------------------------
+template <class S>
+void solveVelocity(Data<S>& d) {
+  const Model& m = *d.model;
+  const auto& rows = d.part.rows;
+  const auto& dep = d.part.dep;
+  const Eigen::Index nr = static_cast<Eigen::Index>(rows.size());
+  if (nr > 0) {
+    // Φ_d ż_d = -(Φ_i ż_i + Φ_k ż_k): everything but the dependent columns on the right.
+    VecX<S> rhs = VecX<S>::Zero(nr);
+    for (Eigen::Index i = 0; i < nr; ++i) {
+      S s = S(0);
+      for (int k : d.part.indep) s += d.phi_z(rows[static_cast<size_t>(i)], k) * d.zd(k);
+      for (int k : d.part.driven) s += d.phi_z(rows[static_cast<size_t>(i)], k) * d.zd(k);
+      rhs(i) = -s;
+    }
+    const VecX<S> zdd = d.lu_dep.solve(rhs);
+    for (Eigen::Index j = 0; j < nr; ++j) d.zd(dep[static_cast<size_t>(j)]) = zdd(j);
+  }
+  // First velocity transformation, base to tip: Z_k = Z_parent + b_k ż_k.
+  for (size_t k = 0; k < m.nodes.size(); ++k) {
+    const int pa = m.nodes[k].parent;
+    const Vec6<S> Zp = pa < 0 ? Vec6<S>::Zero() : d.Z[static_cast<size_t>(pa)];
+    d.Z[k] = Zp + d.b[k] * d.zd(static_cast<Eigen::Index>(k));
+  }
+}
+
+template <class S>
+void biasAccelerations(Data<S>& d) {
+  const Model& m = *d.model;
+  // Node accelerations with z̈ = 0: A0_k = A0_parent + (Z_parent ×m b_k) ż_k.
+  for (size_t k = 0; k < m.nodes.size(); ++k) {
+    const int pa = m.nodes[k].parent;
+    if (pa < 0) {
+      d.A0[k].setZero();
+    } else {
+      const size_t ps = static_cast<size_t>(pa);
+      d.A0[k] = d.A0[ps] + crossMotion(d.Z[ps], d.b[k]) * d.zd(static_cast<Eigen::Index>(k));
+    }
+  }
+  // Φ̈ at z̈ = 0 for every constraint row.
+  auto vec_state = [&](int n, const Vec3<double>& u_ref, Vec3<S>& u, Vec3<S>& ud, Vec3<S>& udd) {
+    u = worldVector(d, n, Vec3<S>(u_ref.cast<S>()));
+    if (n < 0) {
+      ud.setZero();
+      udd.setZero();
+      return;
+    }
+    const Vec3<S> w = d.Z[static_cast<size_t>(n)].template tail<3>();
+    const Vec3<S> al = d.A0[static_cast<size_t>(n)].template tail<3>();
+    ud = w.cross(u);
+    udd = al.cross(u) + w.cross(ud);
+  };
+  auto point_state = [&](int n, const Vec3<double>& P_ref, Vec3<S>& P, Vec3<S>& v, Vec3<S>& a) {
+    P = worldPoint(d, n, Vec3<S>(P_ref.cast<S>()));
+    if (n < 0) {
+      v.setZero();
+      a.setZero();
+      return;
+    }
+    const Vec6<S>& Z = d.Z[static_cast<size_t>(n)];
+    const Vec6<S>& A = d.A0[static_cast<size_t>(n)];
+    const Vec3<S> w = Z.template tail<3>();
+    v = Z.template head<3>() + w.cross(P);
+    a = A.template head<3>() + A.template tail<3>().cross(P) + w.cross(v);
+  };
+  for (size_t i = 0; i < m.rows.size(); ++i) {
+    const ConstraintRow& cr = m.rows[i];
+    const Eigen::Index r = static_cast<Eigen::Index>(i);
+    Vec3<S> Pa, va, aa, Pb, vb, ab, n, nd, ndd, u, ud, udd, v, vd, vdd;
+    switch (cr.kind) {
+      case ConstraintRow::Kind::PointAlong:
+        point_state(cr.a, cr.pa, Pa, va, aa);
+        point_state(cr.b, cr.pb, Pb, vb, ab);
+        vec_state(cr.c, cr.u, n, nd, ndd);
+        d.phi_bias(r) = (ab - aa).dot(n) + S(2) * (vb - va).dot(nd) + (Pb - Pa).dot(ndd);
+        break;
+      case ConstraintRow::Kind::Dot:
+        vec_state(cr.a, cr.u, u, ud, udd);
+        vec_state(cr.b, cr.v, v, vd, vdd);
+        d.phi_bias(r) = udd.dot(v) + S(2) * ud.dot(vd) + u.dot(vdd);
+        break;
+      case ConstraintRow::Kind::Distance:
+        point_state(cr.a, cr.pa, Pa, va, aa);
+        point_state(cr.b, cr.pb, Pb, vb, ab);
+        d.phi_bias(r) = (vb - va).dot(vb - va) + (Pb - Pa).dot(ab - aa);
+        break;
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Dynamics stage
+// ---------------------------------------------------------------------------------------------
+// Inertia of a body in the ground-origin representation, for Z = [ṡ; ω]:
+//   M = [ m I, -m c̃ ; m c̃, J_G - m c̃ c̃ ].
+template <class S>
+Mat6<S> bodyInertia(const S& mass, const Vec3<S>& c, const Mat3<S>& JG) {
+  const Mat3<S> cx = skew(c);
+  Mat6<S> M;
+  M.template topLeftCorner<3, 3>() = mass * Mat3<S>::Identity();
+  M.template topRightCorner<3, 3>() = -mass * cx;
+  M.template bottomLeftCorner<3, 3>() = mass * cx;
+  M.template bottomRightCorner<3, 3>() = JG - mass * cx * cx;
+  return M;
+}
+
+template <class S>
+void solveDynamics(Data<S>& d) {
+  const Model& m = *d.model;
+  const size_t n = m.nodes.size();
+  // Composite inertia and effective force per node, tip to base. A body's effective force is
+  // F - h - M A0, where h = [m ω×v_G; c × (m ω×v_G) + ω × J_G ω] are the velocity terms.
+  for (size_t k = 0; k < n; ++k) {
+    d.Mbar[k].setZero();
+    d.Fbar[k].setZero();
+  }
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    const int nd = m.bodies[i].node;
+    if (nd < 0) continue;
+    const size_t k = static_cast<size_t>(nd);
+    const Mat6<S> Mb = bodyInertia(d.mass[i], d.c[i], d.J[i]);
+    const Vec3<S> w = d.Z[k].template tail<3>();
+    const Vec3<S> vG = d.Z[k].template head<3>() + w.cross(d.c[i]);
+    const Vec3<S> fi = d.mass[i] * w.cross(vG);
+    Vec6<S> h;
+    h << fi, d.c[i].cross(fi) + w.cross(d.J[i] * w);
+    d.Mbar[k] += Mb;
+    d.Fbar[k] += d.F[i] - h - Mb * d.A0[k];
+  }
+  for (size_t kk = n; kk-- > 0;) {
+    const int pa = m.nodes[kk].parent;
+    if (pa < 0) continue;
+    d.Mbar[static_cast<size_t>(pa)] += d.Mbar[kk];
+    d.Fbar[static_cast<size_t>(pa)] += d.Fbar[kk];
+  }
+  // Tree mass matrix M_ij = b_iᵀ M̄_j b_j for i on the path of j, and forces Q_k = b_kᵀ F̄_k.
+  for (size_t j = 0; j < n; ++j) {
+    const Vec6<S> w = d.Mbar[j] * d.b[j];
+    for (int i : m.nodes[j].path) {
+      const S mij = d.b[static_cast<size_t>(i)].dot(w);
+      d.Mz(i, static_cast<Eigen::Index>(j)) = mij;
+      d.Mz(static_cast<Eigen::Index>(j), i) = mij;
+    }
+    d.Qz(static_cast<Eigen::Index>(j)) = d.b[j].dot(d.Fbar[j]) + d.Qjoint(static_cast<Eigen::Index>(j));
+  }
+  // Second velocity transformation z' = R z'_i + k: columns of R for the independent
+  // coordinates, k from the constraint bias and the driven accelerations.
+  const auto& P = d.part;
+  const Eigen::Index ni = static_cast<Eigen::Index>(P.indep.size());
+  const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
+  d.Rt = MatX<S>::Zero(static_cast<Eigen::Index>(n), ni);
+  d.kvec.setZero();
+  for (Eigen::Index c = 0; c < ni; ++c) d.Rt(P.indep[static_cast<size_t>(c)], c) = S(1);
+  for (int k : P.driven) d.kvec(k) = d.zdd(k);
+  if (nr > 0) {
+    MatX<S> rhs(nr, ni + 1);
+    for (Eigen::Index r = 0; r < nr; ++r) {
+      const Eigen::Index row = P.rows[static_cast<size_t>(r)];
+      for (Eigen::Index c = 0; c < ni; ++c) rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(c)]);
+      S s = d.phi_bias(row);
+      for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
+      rhs(r, ni) = -s;
+    }
+    const MatX<S> sol = d.lu_dep.solve(rhs);
+    for (Eigen::Index r = 0; r < nr; ++r) {
+      const Eigen::Index k = P.dep[static_cast<size_t>(r)];
+      d.Rt.row(k) = sol.row(r).head(ni);
+      d.kvec(k) = sol(r, ni);
+    }
+  }
+  // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k).
+  const MatX<S> MR = d.Mz * d.Rt;
+  d.Mhat = d.Rt.transpose() * MR;
+  d.Qhat = d.Rt.transpose() * (d.Qz - d.Mz * d.kvec);
+  d.llt.compute(d.Mhat);
+  if (d.llt.info() != Eigen::Success)
+    throw NumericalError(d.t, "reduced mass matrix RᵀMR is not positive definite (a body "
+                              "without mass on an independent coordinate, or a singular "
+                              "coordinate partition)");
+  d.zdd_i = d.llt.solve(d.Qhat);
+  d.zdd = d.Rt * d.zdd_i + d.kvec;
+}
+
+template <class S>
+void evaluateMotion(Data<S>& d, double t, const S* z_indep, const S* zd_indep,
+                    const SolverOptions& o) {
+  const auto& ind = d.part.indep;
+  for (size_t i = 0; i < ind.size(); ++i) {
+    d.z(ind[i]) = z_indep[i];
+    d.zd(ind[i]) = zd_indep[i];
+  }
+  solvePosition(d, t, o);
+  solveVelocity(d);
+  biasAccelerations(d);
+  computeForces(d);
+  solveDynamics(d);
+}
+
+template <class S>
+S kineticEnergy(const Data<S>& d) {
+  S T = S(0);
+  const Model& m = *d.model;
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    const int n = m.bodies[i].node;
+    if (n < 0) continue;
+    const Vec6<S>& Z = d.Z[static_cast<size_t>(n)];
+    T += S(0.5) * Z.dot(bodyInertia(d.mass[i], d.c[i], d.J[i]) * Z);
+  }
+  return T;
+}
+
+}  // namespace camber

@@ -1,0 +1,13 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per test_*.cpp file; each mirrors an engine area.
+file(GLOB CAMBER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${CAMBER_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_compile_options(${name} PRIVATE ${CAMBER_WARNINGS})
+  target_link_libraries(${name} PRIVATE Camber::engine GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    CAMBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAMBER_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endforeach()

@@ -13,7 +13,7 @@
 namespace camber {
 
 // Compact number formatting for messages (%g, 6 significant digits).
-inline std::string num(double v) {
+inline std::string formatNumber(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
@@ -40,7 +40,7 @@ class InputError : public std::runtime_error {
 class NumericalError : public std::runtime_error {
  public:
   NumericalError(double time, const std::string& cause)
-      : std::runtime_error("at t = " + num(time) + " s: " + cause), time_(time) {}
+      : std::runtime_error("at t = " + formatNumber(time) + " s: " + cause), time_(time) {}
   double time() const { return time_; }
 
  private:

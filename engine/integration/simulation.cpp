@@ -149,9 +149,9 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
     const double h = cv.stats().last_step;
     collapsed = h < 1e-12 * std::max(1.0, std::abs(t)) ? collapsed + 1 : 0;
     if (collapsed > 200)
-      throw NumericalError(t, "integrator step size collapsed to " + num(h) +
+      throw NumericalError(t, "integrator step size collapsed to " + formatNumber(h) +
                                   " s; the reciprocal condition number of the dependent constraint block is " +
-                                  num(partitionQuality(d)) +
+                                  formatNumber(partitionQuality(d)) +
                                   " (a singular configuration of the mechanism, or tolerances finer than "
                                   "its equations can be evaluated there: loosen --rtol)");
     // Outputs inside the step just taken, by dense interpolation.

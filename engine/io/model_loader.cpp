@@ -110,10 +110,10 @@ void checkInertia(const JsonIn& j, const Eigen::Matrix3d& I) {
   const double scale = std::max(1e-300, ev.cwiseAbs().maxCoeff());
   if (ev.minCoeff() < -1e-9 * scale)
     j.fail("inertia tensor is not positive semi-definite (principal moments " +
-           num(ev(0)) + ", " + num(ev(1)) + ", " + num(ev(2)) + " kg m²)");
+           formatNumber(ev(0)) + ", " + formatNumber(ev(1)) + ", " + formatNumber(ev(2)) + " kg m²)");
   if (ev(0) + ev(1) < ev(2) * (1 - 1e-9))
-    j.fail("inertia violates the triangle inequality (principal moments " + num(ev(0)) +
-           " + " + num(ev(1)) + " < " + num(ev(2)) + " kg m²): no rigid body has it");
+    j.fail("inertia violates the triangle inequality (principal moments " + formatNumber(ev(0)) +
+           " + " + formatNumber(ev(1)) + " < " + formatNumber(ev(2)) + " kg m²): no rigid body has it");
 }
 
 class Builder {
@@ -189,7 +189,7 @@ class Builder {
       if (bd.name == "ground") b["name"].fail("\"ground\" is reserved for the fixed frame");
       if (!names.insert(bd.name).second) b["name"].fail("duplicate body name \"" + bd.name + "\"");
       bd.mass = b["mass"].real(m_);
-      if (!(bd.mass.value > 0)) b["mass"].fail("mass must be positive [kg], found " + num(bd.mass.value));
+      if (!(bd.mass.value > 0)) b["mass"].fail("mass must be positive [kg], found " + formatNumber(bd.mass.value));
       bd.com = b["com"].real3(m_);
       const JsonIn in = b["inertia"];
       if (in.json().is_array()) {

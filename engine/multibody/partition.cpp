@@ -87,7 +87,7 @@ PartitionInfo assemble(Data<double>& d, double t, const SolverOptions& o) {
   if (worst > 1e-6)
     throw InputError(m.file, "/joints (initial coordinates)",
                      "the kinematic loops cannot be closed at the initial configuration: "
-                     "closure residual " + num(worst) +
+                     "closure residual " + formatNumber(worst) +
                      " in an equation the solver found redundant");
   d.part = choosePartition(m, d.phi_z, info.rank);
   solvePosition(d, t, o);

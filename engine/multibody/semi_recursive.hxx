@@ -213,7 +213,7 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
     if (err <= o.position_tol && (plain || it > 0)) break;
     if (!std::isfinite(err) || it >= o.position_max_iter)
       throw NumericalError(t, "position problem did not converge: closure residual " +
-                                  num(err) + " after " + std::to_string(it) +
+                                  formatNumber(err) + " after " + std::to_string(it) +
                                   " Newton iterations (configuration near a lock-up or a branch "
                                   "point of the mechanism)");
     const VecX<S> dz = d.lu_dep.solve(res);

@@ -1,0 +1,182 @@
+// The validation mechanisms of models/benchmarks (IFToMM library problems and analytic cases):
+// each run is checked against a reference solution or an invariant of the physics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "test_support.hpp"
+
+namespace camber {
+namespace {
+
+using test::benchmarkModel;
+using test::channel;
+using test::maxDeviation;
+
+SimulationOptions runOptions(double t_end, double dt, double rtol, double atol) {
+  SimulationOptions o;
+  o.t_end = t_end;
+  o.dt_out = dt;
+  o.integrator.rtol = rtol;
+  o.integrator.atol = atol;
+  return o;
+}
+
+// Half-period from successive zero crossings of a sampled signal (linear interpolation).
+std::vector<double> zeroCrossings(const std::vector<double>& t, const std::vector<double>& v) {
+  std::vector<double> out;
+  for (size_t i = 1; i < v.size(); ++i)
+    if ((v[i - 1] < 0) != (v[i] < 0)) out.push_back(t[i - 1] + (t[i] - t[i - 1]) * v[i - 1] / (v[i - 1] - v[i]));
+  return out;
+}
+
+double pendulumPeriod(double L, double g, double theta0) {
+  return 4.0 * std::sqrt(L / g) * std::comp_ellint_1(std::sin(theta0 / 2));
+}
+
+TEST(A01Pendulum, PeriodMatchesEllipticIntegral) {
+  const Model m = loadModel(benchmarkModel("a01-pendulum"));
+  const SimulationResult r = simulate(m, runOptions(10.0, 1e-3, 1e-10, 1e-12));
+  const double T = pendulumPeriod(1.0, 9.81, M_PI / 2);
+  EXPECT_NEAR(T, 2.36783, 2e-5);  // the benchmark's published (rounded) value
+  // The rate changes sign at each turning point: half a period apart.
+  const auto zc = zeroCrossings(channel(r, "t"), channel(r, "qd.pivot.angle"));
+  ASSERT_GE(zc.size(), 6u);
+  const double measured = 2.0 * (zc.back() - zc.front()) / static_cast<double>(zc.size() - 1);
+  EXPECT_NEAR(measured, T, 1e-6 * T);
+  EXPECT_LT(maxDeviation(channel(r, "energy.total")), 1e-6);
+}
+
+TEST(A01Pendulum, PeriodScalesWithParameterLength) {
+  const Model m = loadModel(benchmarkModel("a01-pendulum"), {{"L", 2.5}});
+  const SimulationResult r = simulate(m, runOptions(10.0, 1e-3, 1e-10, 1e-12));
+  const auto zc = zeroCrossings(channel(r, "t"), channel(r, "qd.pivot.angle"));
+  ASSERT_GE(zc.size(), 3u);
+  const double measured = 2.0 * (zc.back() - zc.front()) / static_cast<double>(zc.size() - 1);
+  EXPECT_NEAR(measured, pendulumPeriod(2.5, 9.81, M_PI / 2), 1e-5);
+}
+
+// The library's long run: 2000 s, mass position within 1e-3 m. After a whole number of exact
+// periods the mass must be back at its release point (1, 0, 0).
+TEST(A01Pendulum, LongRun2000s) {
+  const Model m = loadModel(benchmarkModel("a01-pendulum"));
+  const double T = pendulumPeriod(1.0, 9.81, M_PI / 2);
+  const double periods = std::floor(2000.0 / T);
+  const SimulationResult r = simulate(m, runOptions(periods * T, 0.5, 1e-10, 1e-12));
+  const double x = channel(r, "pos.bob.x").back(), y = channel(r, "pos.bob.y").back();
+  EXPECT_LT(std::hypot(x - 1.0, y), 1e-3) << "after " << periods << " periods";
+  EXPECT_LT(maxDeviation(channel(r, "energy.total")), 1e-4);
+}
+
+// A02: passes the singular horizontal position many times; the parallelogram branch must be
+// kept (every vertical rod at the same angle), energy constant, closure satisfied.
+void checkFourBar(const std::string& stem, int N, double t_end, double rtol, double atol, double energy_tol) {
+  const Model m = loadModel(benchmarkModel(stem));
+  const SimulationResult r = simulate(m, runOptions(t_end, 0.01, rtol, atol));
+  EXPECT_EQ(r.info.dof(), 1);
+  const auto& th0 = channel(r, "q.pin0.angle");
+  // Several full turns: the horizontal (singular) positions at -pi/2 - k pi were crossed.
+  const double turned = -(th0.back() - th0.front());
+  EXPECT_GT(turned, 4 * M_PI);
+  for (int i = 1; i <= N; ++i) {
+    const auto& thi = channel(r, "q.pin" + std::to_string(i) + ".angle");
+    double dev = 0;
+    for (size_t k = 0; k < thi.size(); ++k) dev = std::max(dev, std::abs(thi[k] - th0[k]));
+    EXPECT_LT(dev, 1e-6) << "rod " << i << " left the parallelogram branch";
+  }
+  EXPECT_LT(maxDeviation(channel(r, "energy.total")), energy_tol);
+  EXPECT_LT(r.max_position_residual, 1e-9);
+  // Periodic motion: B0's speed |θ̇| at every upright passage equals the initial 1 rad/s.
+  const auto& t = channel(r, "t");
+  const auto& w = channel(r, "qd.pin0.angle");
+  int passages = 0;
+  for (size_t k = 1; k < th0.size(); ++k) {
+    const double a = std::fmod(th0[k - 1], 2 * M_PI), b = std::fmod(th0[k], 2 * M_PI);
+    if (k > 1 && a > -1e-9 && b <= -1e-9) continue;
+    if (std::floor(th0[k - 1] / (2 * M_PI)) != std::floor(th0[k] / (2 * M_PI))) {
+      EXPECT_NEAR(std::abs(w[k]), 1.0, 0.05) << "at t = " << t[k];
+      ++passages;
+    }
+  }
+  EXPECT_GE(passages, 1);
+}
+
+TEST(A02FourBar, N2PassesSingularPositions) { checkFourBar("a02-four-bar-n2", 2, 10.0, 1e-9, 1e-11, 1e-4); }
+TEST(A02FourBar, N40PassesSingularPositions) { checkFourBar("a02-four-bar-n40", 40, 20.0, 1e-8, 1e-10, 2e-2); }
+
+TEST(A04Bricard, OneDegreeOfFreedomAndMoves) {
+  const Model m = loadModel(benchmarkModel("a04-bricard"));
+  const SimulationResult r = simulate(m, runOptions(10.0, 0.01, 1e-9, 1e-11));
+  EXPECT_EQ(r.info.coordinates, 5);
+  EXPECT_EQ(r.info.constraint_rows, 5);
+  EXPECT_EQ(r.info.rank, 4);  // Grübler counts 0 DOF; one closure equation is redundant
+  EXPECT_EQ(r.info.dof(), 1);
+  const auto& a = channel(r, "q.J0.angle");
+  EXPECT_GT(*std::max_element(a.begin(), a.end()) - *std::min_element(a.begin(), a.end()), 0.5);
+  EXPECT_LT(maxDeviation(channel(r, "energy.total")), 1e-5);
+  EXPECT_LT(r.max_position_residual, 1e-9);
+}
+
+TEST(A05FlyballGovernor, StiffProblemTakesLargeSteps) {
+  const Model m = loadModel(benchmarkModel("a05-flyball-governor"));
+  const SimulationResult r = simulate(m, runOptions(10.0, 0.01, 1e-6, 1e-8));
+  // Explicit stability would need h < 2/λ with λ ≈ C / m_slider ≈ 1.3e4 1/s (≈ 1.5e-4 s,
+  // > 6e4 steps for 10 s). The implicit BDF run must need far fewer.
+  const double lambda = 4e4 / 3.0;
+  const double explicit_steps = 10.0 / (2.0 / lambda);
+  EXPECT_LT(static_cast<double>(r.stats.steps), explicit_steps / 10.0) << r.stats.steps << " steps";
+  // The shaft keeps spinning (no torque about the vertical axis: angular momentum conserved).
+  EXPECT_LT(maxDeviation(channel(r, "momentum.angular.z")), 1e-3 * std::abs(channel(r, "momentum.angular.z").front()));
+  // Damping dissipates: energy never increases by more than the tolerance.
+  const auto& E = channel(r, "energy.total");
+  for (size_t k = 1; k < E.size(); ++k) EXPECT_LE(E[k], E[k - 1] + 1e-3 * std::abs(E[0]));
+}
+
+TEST(SliderCrank, ClosureAndEnergy) {
+  const Model m = loadModel(benchmarkModel("slider-crank"));
+  const SimulationResult r = simulate(m, runOptions(10.0, 0.005, 1e-9, 1e-11));
+  EXPECT_EQ(r.info.dof(), 1);
+  EXPECT_LT(r.max_position_residual, 1e-9);
+  EXPECT_LT(maxDeviation(channel(r, "energy.total")), 1e-5);
+  // The slider stays on its guide and between the dead centres 0.3 and 0.5 m... measured
+  // along x (crank 0.1 m, rod 0.3 m).
+  const auto& s = channel(r, "pos.slider.x");
+  EXPECT_NEAR(*std::max_element(s.begin(), s.end()), 0.4, 1e-3);
+  EXPECT_NEAR(*std::min_element(s.begin(), s.end()), 0.2, 1e-3);
+}
+
+TEST(FreeBody, AngularMomentumConservedThroughFlips) {
+  const Model m = loadModel(benchmarkModel("free-body"));
+  const SimulationResult r = simulate(m, runOptions(20.0, 0.01, 1e-10, 1e-12));
+  EXPECT_EQ(r.info.dof(), 6);
+  // Intermediate-axis instability: the body z axis (initially along ground z) flips over.
+  const auto& roll = channel(r, "q.float.roll");
+  const auto& pitch = channel(r, "q.float.pitch");
+  double min_cos = 1;
+  for (size_t k = 0; k < roll.size(); ++k) min_cos = std::min(min_cos, std::cos(roll[k]) * std::cos(pitch[k]));
+  EXPECT_LT(min_cos, -0.9) << "no flip happened";
+  // Angular momentum about the origin and linear momentum are invariants.
+  for (const char* c : {"x", "y", "z"}) {
+    EXPECT_LT(maxDeviation(channel(r, std::string("momentum.angular.") + c)), 1e-6) << c;
+    EXPECT_LT(maxDeviation(channel(r, std::string("momentum.linear.") + c)), 1e-8) << c;
+  }
+  EXPECT_LT(maxDeviation(channel(r, "energy.total")), 1e-6);
+}
+
+TEST(SpringMass, StaticDeflectionIsMgOverK) {
+  for (double k : {1000.0, 2500.0}) {
+    const Model m = loadModel(benchmarkModel("spring-mass"), {{"k", k}, {"c", 2 * 0.2 * std::sqrt(k * 10.0)}});
+    const SimulationResult r = simulate(m, runOptions(30.0, 0.01, 1e-9, 1e-11));
+    EXPECT_NEAR(channel(r, "q.guide.s").back(), -10.0 * 9.81 / k, 1e-7) << "k = " << k;
+    // Natural period 2π sqrt(m/k) (damped: ω_d = ω_n sqrt(1 - ζ²), ζ = 0.2).
+    const auto& t = channel(r, "t");
+    const auto& v = channel(r, "qd.guide.s");
+    const auto zc = zeroCrossings(t, v);
+    ASSERT_GE(zc.size(), 4u);
+    const double Td = 2.0 * (zc[3] - zc[1]) / 2.0;
+    EXPECT_NEAR(Td, 2 * M_PI / (std::sqrt(k / 10.0) * std::sqrt(1 - 0.04)), 1e-4);
+  }
+}
+
+}  // namespace
+}  // namespace camber

@@ -1,0 +1,286 @@
+// Identities of the semi-recursive formulation: every quantity computed two ways.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "engine/core/adolc_eigen.hpp"
+#include "engine/forces/force_elements.hpp"
+#include "engine/multibody/partition.hpp"
+#include "test_support.hpp"
+
+namespace camber {
+namespace {
+
+// A state away from the assembly: independent coordinates shifted, random rates.
+void randomState(Data<double>& d, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  assemble(d);
+  for (int k : d.part.indep) {
+    d.z(k) += 0.1 * U(gen);
+    d.zd(k) = U(gen);
+  }
+  solvePosition(d, 0.3);
+  solveVelocity(d);
+  biasAccelerations(d);
+  computeForces(d);
+  solveDynamics(d);
+}
+
+class Formulation : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    model_ = loadModel(test::benchmarkModel(GetParam()));
+  }
+  Model model_;
+};
+
+// M̂ = Rᵀ M R against Σ_b J_bᵀ diag(m I, J_G) J_b, with J_b the Jacobian of the body's centre
+// velocity and angular velocity with respect to ż_i, obtained column by column from the velocity
+// problem with unit independent rates.
+TEST_P(Formulation, ProjectedMassMatrixEqualsBruteForce) {
+  Data<double> d(model_);
+  randomState(d, 1);
+  const Eigen::Index ni = static_cast<Eigen::Index>(d.part.indep.size());
+  const size_t nb = model_.bodies.size();
+  std::vector<MatX<double>> Jb(nb, MatX<double>::Zero(6, ni));
+  const VecX<double> zd0 = d.zd;
+  for (Eigen::Index c = 0; c < ni; ++c) {
+    for (int k : d.part.indep) d.zd(k) = 0;
+    for (int k : d.part.driven) d.zd(k) = 0;
+    d.zd(d.part.indep[static_cast<size_t>(c)]) = 1;
+    solveVelocity(d);
+    for (size_t b = 0; b < nb; ++b) {
+      const int n = model_.bodies[b].node;
+      if (n < 0) continue;
+      const Vec6<double>& Z = d.Z[static_cast<size_t>(n)];
+      Jb[b].block(0, c, 3, 1) = Z.head<3>() + Z.tail<3>().cross(d.c[b]);  // v_G
+      Jb[b].block(3, c, 3, 1) = Z.tail<3>();                             // ω
+    }
+  }
+  MatX<double> M = MatX<double>::Zero(ni, ni);
+  for (size_t b = 0; b < nb; ++b) {
+    Mat6<double> D = Mat6<double>::Zero();
+    D.topLeftCorner<3, 3>() = d.mass[b] * Mat3<double>::Identity();
+    D.bottomRightCorner<3, 3>() = d.J[b];
+    M += Jb[b].transpose() * D * Jb[b];
+  }
+  EXPECT_LT((M - d.Mhat).norm(), 1e-10 * (1 + M.norm())) << "brute force\n" << M << "\nMaggi\n" << d.Mhat;
+  (void)zd0;
+}
+
+// Φ_z z̈ + Φ̈(z̈ = 0) = 0 for every closure equation, the redundant ones included.
+TEST_P(Formulation, AccelerationsSatisfyAccelerationConstraints) {
+  Data<double> d(model_);
+  randomState(d, 2);
+  if (d.phi.size() == 0) GTEST_SKIP() << "no constraints";
+  const VecX<double> r = d.phi_z * d.zdd + d.phi_bias;
+  EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9 * (1 + d.zdd.cwiseAbs().maxCoeff()));
+}
+
+// Maggi's reduced equations against the augmented Lagrangian system
+// [M Φᵀ; Φ 0] [z̈; λ] = [Q; -Φ̈₀] on the independent constraint rows.
+TEST_P(Formulation, MaggiMatchesLagrangeMultipliers) {
+  Data<double> d(model_);
+  randomState(d, 3);
+  const Eigen::Index n = model_.nq(), r = static_cast<Eigen::Index>(d.part.rows.size());
+  const Eigen::Index nk = static_cast<Eigen::Index>(d.part.driven.size());
+  MatX<double> A = MatX<double>::Zero(n + r + nk, n + r + nk);
+  VecX<double> b = VecX<double>::Zero(n + r + nk);
+  A.topLeftCorner(n, n) = d.Mz;
+  b.head(n) = d.Qz;
+  for (Eigen::Index i = 0; i < r; ++i) {
+    const Eigen::Index row = d.part.rows[static_cast<size_t>(i)];
+    A.block(n + i, 0, 1, n) = d.phi_z.row(row);
+    A.block(0, n + i, n, 1) = d.phi_z.row(row).transpose();
+    b(n + i) = -d.phi_bias(row);
+  }
+  for (Eigen::Index i = 0; i < nk; ++i) {  // driven coordinates: z̈_k = f̈(t)
+    const int k = d.part.driven[static_cast<size_t>(i)];
+    A(n + r + i, k) = 1;
+    A(k, n + r + i) = 1;
+    b(n + r + i) = d.zdd(k);
+  }
+  const VecX<double> x = A.fullPivLu().solve(b);
+  EXPECT_LT((x.head(n) - d.zdd).cwiseAbs().maxCoeff(), 1e-8 * (1 + d.zdd.cwiseAbs().maxCoeff()));
+}
+
+// Φ_z against central differences of Φ.
+TEST_P(Formulation, ConstraintJacobianMatchesFiniteDifferences) {
+  Data<double> d(model_);
+  randomState(d, 4);
+  if (d.phi.size() == 0) GTEST_SKIP() << "no constraints";
+  const MatX<double> J = d.phi_z;
+  const VecX<double> z0 = d.z;
+  const double h = 1e-6;
+  for (Eigen::Index k = 0; k < z0.size(); ++k) {
+    d.z = z0;
+    d.z(k) += h;
+    positionKinematics(d);
+    evaluateConstraints(d, false);
+    const VecX<double> fp = d.phi;
+    d.z(k) -= 2 * h;
+    positionKinematics(d);
+    evaluateConstraints(d, false);
+    const VecX<double> fd = (fp - d.phi) / (2 * h);
+    EXPECT_LT((fd - J.col(k)).cwiseAbs().maxCoeff(), 1e-7) << "column " << model_.coordName(static_cast<int>(k));
+  }
+}
+
+// Body velocities Z = [ṡ; ω] against central differences of the poses along ż, and the bias
+// accelerations Φ̈(z̈ = 0) against differences of Φ_z ż along ż.
+TEST_P(Formulation, VelocitiesAndBiasMatchFiniteDifferences) {
+  Data<double> d(model_);
+  randomState(d, 5);
+  const VecX<double> z0 = d.z, zd = d.zd;
+  const auto Z = d.Z;
+  const VecX<double> bias = d.phi_bias;
+  const double h = 1e-6;
+  auto at = [&](double s) {
+    Data<double> e(model_);
+    e.part = d.part;
+    e.z = z0 + s * zd;
+    positionKinematics(e);
+    evaluateConstraints(e, true);
+    return e;
+  };
+  const Data<double> p = at(h), q = at(-h);
+  for (size_t k = 0; k < model_.nodes.size(); ++k) {
+    // Velocity of the node point at the ground origin: d/dt (p_k) - ω × p_k ... evaluated as
+    // the velocity of the body point currently at the origin: ṗ_k + ω × (0 - p_k).
+    const Vec3<double> pdot = (p.p[k] - q.p[k]) / (2 * h);
+    const Mat3<double> Rdot = (p.R[k] - q.R[k]) / (2 * h);
+    const Mat3<double> W = Rdot * d.R[k].transpose();  // skew(ω)
+    const Vec3<double> w(W(2, 1), W(0, 2), W(1, 0));
+    EXPECT_LT((w - Z[k].tail<3>()).norm(), 1e-6) << "ω of node " << k;
+    EXPECT_LT((pdot - w.cross(d.p[k]) - Z[k].head<3>()).norm(), 1e-6) << "ṡ of node " << k;
+  }
+  if (bias.size() > 0) {
+    const VecX<double> fd = (p.phi_z * zd - q.phi_z * zd) / (2 * h);
+    EXPECT_LT((fd - bias).cwiseAbs().maxCoeff(), 1e-5 * (1 + bias.cwiseAbs().maxCoeff()));
+  }
+}
+
+// Power balance: d/dt (T + V) equals the power of the non-conservative forces (here: none, or
+// dampers), checked as dT/dt from the accelerations against -dV/dt from the velocities.
+TEST_P(Formulation, EnergyRateMatchesForcePower) {
+  Data<double> d(model_);
+  randomState(d, 6);
+  bool conservative = model_.drivers.empty();
+  for (const auto& e : model_.forces) conservative = conservative && e.damping.value == 0 && e.damper_v.empty();
+  if (!conservative) GTEST_SKIP() << "dissipative or driven";
+  // dT/dt = żᵀ (M z̈ + ½ Ṁ ż) = żᵀ Q_applied, so d(T+V)/dt = 0: differentiate numerically.
+  const double h = 1e-6;
+  auto energyAt = [&](double s) {
+    Data<double> e(model_);
+    e.part = d.part;
+    e.z = d.z + s * d.zd + 0.5 * s * s * d.zdd;
+    e.zd = d.zd + s * d.zdd;
+    solvePosition(e, 0.3);  // removes the O(s³) drift of the Taylor step from the closure
+    solveVelocity(e);
+    return kineticEnergy(e) + potentialEnergy(e);
+  };
+  const double dE = (energyAt(h) - energyAt(-h)) / (2 * h);
+  const double scale = std::abs(kineticEnergy(d)) + 1.0;
+  EXPECT_LT(std::abs(dE), 1e-5 * scale);
+}
+
+INSTANTIATE_TEST_SUITE_P(Benchmarks, Formulation,
+                         ::testing::Values("a01-pendulum", "a02-four-bar-n2", "a04-bricard",
+                                           "a05-flyball-governor", "slider-crank", "free-body",
+                                           "spring-mass"),
+                         [](const auto& info) {
+                           std::string s = info.param;
+                           for (char& c : s) if (c == '-') c = '_';
+                           return s;
+                         });
+
+// The same right-hand side evaluated with ADOL-C's traceless and taping scalars equals the double
+// one; the traceless directional derivative with respect to a parameter matches central
+// differences.
+TEST(Scalars, AdolcTypesReproduceDoubleAndDifferentiate) {
+  const Model m = loadModel(test::benchmarkModel("a05-flyball-governor"));
+  Data<double> d(m);
+  randomState(d, 7);
+  const size_t ni = d.part.indep.size();
+  std::vector<double> zi(ni), zdi(ni);
+  for (size_t i = 0; i < ni; ++i) {
+    zi[i] = d.z(d.part.indep[i]);
+    zdi[i] = d.zd(d.part.indep[i]);
+  }
+  evaluateMotion(d, 0.3, zi.data(), zdi.data());
+  const VecX<double> ref = d.zdd_i;
+
+  // Traceless forward mode, one direction: d/dK.
+  adtl::setNumDir(1);
+  Data<adtl::adouble> a(m);
+  a.part = d.part;
+  for (Eigen::Index k = 0; k < d.z.size(); ++k) a.z(k) = d.z(k);
+  const int pK = m.findParameter("K");
+  ASSERT_GE(pK, 0);
+  a.params[static_cast<size_t>(pK)].setADValue(0, 1.0);
+  resolveConstants(a);
+  std::vector<adtl::adouble> azi(zi.begin(), zi.end()), azdi(zdi.begin(), zdi.end());
+  evaluateMotion(a, 0.3, azi.data(), azdi.data());
+  for (size_t i = 0; i < ni; ++i)
+    EXPECT_NEAR(a.zdd_i(static_cast<Eigen::Index>(i)).getValue(), ref(static_cast<Eigen::Index>(i)),
+                1e-10 * (1 + std::abs(ref(static_cast<Eigen::Index>(i)))));
+  // Central difference in K.
+  const double K = m.parameters[static_cast<size_t>(pK)].value, hK = 1e-3 * K;
+  auto zddFor = [&](double Kv) {
+    Model mk = loadModel(test::benchmarkModel("a05-flyball-governor"), {{"K", Kv}});
+    Data<double> e(mk);
+    e.part = d.part;
+    e.z = d.z;
+    evaluateMotion(e, 0.3, zi.data(), zdi.data());
+    return VecX<double>(e.zdd_i);
+  };
+  const VecX<double> fd = (zddFor(K + hK) - zddFor(K - hK)) / (2 * hK);
+  for (size_t i = 0; i < ni; ++i) {
+    const double ad = a.zdd_i(static_cast<Eigen::Index>(i)).getADValue(0);
+    EXPECT_NEAR(ad, fd(static_cast<Eigen::Index>(i)), 1e-6 * (std::abs(fd(static_cast<Eigen::Index>(i))) + 1e-6))
+        << "dz̈/dK, coordinate " << i;
+  }
+
+  // Taping scalar (evaluated outside a tape: plain operator overloading).
+  Data<adouble> t(m);
+  t.part = d.part;
+  for (Eigen::Index k = 0; k < d.z.size(); ++k) t.z(k) = d.z(k);
+  std::vector<adouble> tzi(ni), tzdi(ni);
+  for (size_t i = 0; i < ni; ++i) {
+    tzi[i] = zi[i];
+    tzdi[i] = zdi[i];
+  }
+  evaluateMotion(t, 0.3, tzi.data(), tzdi.data());
+  for (size_t i = 0; i < ni; ++i)
+    EXPECT_NEAR(t.zdd_i(static_cast<Eigen::Index>(i)).getValue(), ref(static_cast<Eigen::Index>(i)),
+                1e-10 * (1 + std::abs(ref(static_cast<Eigen::Index>(i)))));
+}
+
+// A closed-loop mechanism through the AD path too (position problem in AD scalars).
+TEST(Scalars, AdolcClosedLoopMatchesDouble) {
+  const Model m = loadModel(test::benchmarkModel("slider-crank"));
+  Data<double> d(m);
+  randomState(d, 8);
+  const size_t ni = d.part.indep.size();
+  std::vector<double> zi(ni), zdi(ni);
+  for (size_t i = 0; i < ni; ++i) {
+    zi[i] = d.z(d.part.indep[i]);
+    zdi[i] = d.zd(d.part.indep[i]);
+  }
+  evaluateMotion(d, 0.0, zi.data(), zdi.data());
+  adtl::setNumDir(1);
+  Data<adtl::adouble> a(m);
+  a.part = d.part;
+  for (Eigen::Index k = 0; k < d.z.size(); ++k) a.z(k) = d.z(k);
+  std::vector<adtl::adouble> azi(zi.begin(), zi.end()), azdi(zdi.begin(), zdi.end());
+  azi[0].setADValue(0, 1.0);  // derivative with respect to the independent coordinate
+  evaluateMotion(a, 0.0, azi.data(), azdi.data());
+  EXPECT_NEAR(a.zdd_i(0).getValue(), d.zdd_i(0), 1e-9 * (1 + std::abs(d.zdd_i(0))));
+  // Dependent coordinates: dz_d/dz_i from AD equals -Φ_d⁻¹ Φ_i (column of R).
+  for (size_t j = 0; j < d.part.dep.size(); ++j)
+    EXPECT_NEAR(a.z(d.part.dep[j]).getADValue(0), d.Rt(d.part.dep[j], 0), 1e-9);
+}
+
+}  // namespace
+}  // namespace camber

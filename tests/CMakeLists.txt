@@ -11,3 +11,5 @@ foreach(src ${CAMBER_TEST_SOURCES})
     CAMBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CAMBER_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
+# The command-line tests run the real executable.
+add_dependencies(test_cli camber)

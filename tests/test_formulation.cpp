@@ -34,6 +34,8 @@ class Formulation : public ::testing::TestWithParam<std::string> {
   }
   Model model_;
 };
+class ClosedLoop : public Formulation {};     // models with closure constraints
+class Conservative : public Formulation {};   // models without dissipation or drivers
 
 // M̂ = Rᵀ M R against Σ_b J_bᵀ diag(m I, J_G) J_b, with J_b the Jacobian of the body's centre
 // velocity and angular velocity with respect to ż_i, obtained column by column from the velocity
@@ -70,10 +72,10 @@ TEST_P(Formulation, ProjectedMassMatrixEqualsBruteForce) {
 }
 
 // Φ_z z̈ + Φ̈(z̈ = 0) = 0 for every closure equation, the redundant ones included.
-TEST_P(Formulation, AccelerationsSatisfyAccelerationConstraints) {
+TEST_P(ClosedLoop, AccelerationsSatisfyAccelerationConstraints) {
   Data<double> d(model_);
   randomState(d, 2);
-  if (d.phi.size() == 0) GTEST_SKIP() << "no constraints";
+  ASSERT_GT(d.phi.size(), 0);
   const VecX<double> r = d.phi_z * d.zdd + d.phi_bias;
   EXPECT_LT(r.cwiseAbs().maxCoeff(), 1e-9 * (1 + d.zdd.cwiseAbs().maxCoeff()));
 }
@@ -106,10 +108,10 @@ TEST_P(Formulation, MaggiMatchesLagrangeMultipliers) {
 }
 
 // Φ_z against central differences of Φ.
-TEST_P(Formulation, ConstraintJacobianMatchesFiniteDifferences) {
+TEST_P(ClosedLoop, ConstraintJacobianMatchesFiniteDifferences) {
   Data<double> d(model_);
   randomState(d, 4);
-  if (d.phi.size() == 0) GTEST_SKIP() << "no constraints";
+  ASSERT_GT(d.phi.size(), 0);
   const MatX<double> J = d.phi_z;
   const VecX<double> z0 = d.z;
   const double h = 1e-6;
@@ -163,12 +165,12 @@ TEST_P(Formulation, VelocitiesAndBiasMatchFiniteDifferences) {
 
 // Power balance: d/dt (T + V) equals the power of the non-conservative forces (here: none, or
 // dampers), checked as dT/dt from the accelerations against -dV/dt from the velocities.
-TEST_P(Formulation, EnergyRateMatchesForcePower) {
+TEST_P(Conservative, EnergyRateMatchesForcePower) {
   Data<double> d(model_);
   randomState(d, 6);
   bool conservative = model_.drivers.empty();
   for (const auto& e : model_.forces) conservative = conservative && e.damping.value == 0 && e.damper_v.empty();
-  if (!conservative) GTEST_SKIP() << "dissipative or driven";
+  ASSERT_TRUE(conservative);
   // dT/dt = żᵀ (M z̈ + ½ Ṁ ż) = żᵀ Q_applied, so d(T+V)/dt = 0: differentiate numerically.
   const double h = 1e-6;
   auto energyAt = [&](double s) {
@@ -185,15 +187,23 @@ TEST_P(Formulation, EnergyRateMatchesForcePower) {
   EXPECT_LT(std::abs(dE), 1e-5 * scale);
 }
 
+std::string testName(const ::testing::TestParamInfo<std::string>& info) {
+  std::string s = info.param;
+  for (char& c : s)
+    if (c == '-') c = '_';
+  return s;
+}
 INSTANTIATE_TEST_SUITE_P(Benchmarks, Formulation,
                          ::testing::Values("a01-pendulum", "a02-four-bar-n2", "a04-bricard",
                                            "a05-flyball-governor", "slider-crank", "free-body",
                                            "spring-mass"),
-                         [](const auto& info) {
-                           std::string s = info.param;
-                           for (char& c : s) if (c == '-') c = '_';
-                           return s;
-                         });
+                         testName);
+INSTANTIATE_TEST_SUITE_P(Benchmarks, ClosedLoop,
+                         ::testing::Values("a02-four-bar-n2", "a04-bricard", "slider-crank"), testName);
+INSTANTIATE_TEST_SUITE_P(Benchmarks, Conservative,
+                         ::testing::Values("a01-pendulum", "a02-four-bar-n2", "a04-bricard", "slider-crank",
+                                           "free-body"),
+                         testName);
 
 // The same right-hand side evaluated with ADOL-C's traceless and taping scalars equals the double
 // one; the traceless directional derivative with respect to a parameter matches central

@@ -7,7 +7,8 @@
 
 namespace camber {
 
-Partition choosePartition(const Model& m, const MatX<double>& phi_z, int rank, double threshold) {
+Partition choosePartition(const Model& m, const MatX<double>& phi_z, int rank, double threshold,
+                          const std::vector<bool>* prefer_independent) {
   Partition P;
   std::vector<int> free_cols;
   for (int k = 0; k < m.nq(); ++k) {
@@ -24,6 +25,13 @@ Partition choosePartition(const Model& m, const MatX<double>& phi_z, int rank, d
   Eigen::FullPivLU<MatX<double>> lu(A);
   lu.setThreshold(threshold);
   const int r = rank >= 0 ? rank : static_cast<int>(lu.rank());
+  if (prefer_independent) {
+    // Shrink preferred columns so that full pivoting picks them last (as dependent), keeping
+    // the rank found on the unscaled matrix.
+    for (Eigen::Index j = 0; j < nf; ++j)
+      if ((*prefer_independent)[static_cast<size_t>(free_cols[static_cast<size_t>(j)])]) A.col(j) *= 1e-3;
+    lu.compute(A);
+  }
   // P A Q = L U: position i of P A holds row Pinv(i) of A; column j of A Q is column Q(j).
   const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic> Pinv = lu.permutationP().inverse();
   const auto& Q = lu.permutationQ().indices();
@@ -54,11 +62,13 @@ PartitionInfo assemble(Data<double>& d, double t, const SolverOptions& o) {
   const Model& m = *d.model;
   // Initial coordinates and rates as given by the model file.
   std::vector<bool> rate_given(static_cast<size_t>(m.nq()), false);
+  std::vector<bool> value_given(static_cast<size_t>(m.nq()), false);
   for (const Joint& j : m.joints) {
     for (size_t i = 0; i < j.coords.size(); ++i) {
       d.z(j.coords[i]) = d.val(j.initial[i]);
       d.zd(j.coords[i]) = d.val(j.initial_rate[i]);
       rate_given[static_cast<size_t>(j.coords[i])] = j.initial_rate[i].param >= 0 || j.initial_rate[i].value != 0.0;
+      value_given[static_cast<size_t>(j.coords[i])] = j.initial[i].param >= 0 || j.initial[i].value != 0.0;
     }
   }
   PartitionInfo info;
@@ -72,7 +82,7 @@ PartitionInfo assemble(Data<double>& d, double t, const SolverOptions& o) {
   info.driven = static_cast<int>(d.part.driven.size());
   positionKinematics(d);
   evaluateConstraints(d, true);
-  d.part = choosePartition(m, d.phi_z);
+  d.part = choosePartition(m, d.phi_z, -1, 1e-9, &value_given);
   info.rank = static_cast<int>(d.part.rows.size());
   try {
     solvePosition(d, t, o);
@@ -89,7 +99,7 @@ PartitionInfo assemble(Data<double>& d, double t, const SolverOptions& o) {
                      "the kinematic loops cannot be closed at the initial configuration: "
                      "closure residual " + formatNumber(worst) +
                      " in an equation the solver found redundant");
-  d.part = choosePartition(m, d.phi_z, info.rank);
+  d.part = choosePartition(m, d.phi_z, info.rank, 1e-9, &rate_given);
   solvePosition(d, t, o);
   // Initial rates: ż = R ż_i + k0, with ż_i fitting the rates the file gives (least squares on
   // the given ones; all given when none is).

@@ -16,8 +16,10 @@ struct PartitionInfo {
 // Choose a partition from Φ_z. rank < 0: determine it numerically (relative pivot
 // threshold `threshold`); otherwise keep the given rank (the mechanism's mobility is fixed
 // at assembly even when a singular configuration momentarily lowers the rank).
+// `prefer_independent` (size nq, optional) marks coordinates to keep independent where the
+// constraints allow it (those whose initial values the model file gives).
 Partition choosePartition(const Model& m, const MatX<double>& phi_z, int rank = -1,
-                          double threshold = 1e-9);
+                          double threshold = 1e-9, const std::vector<bool>* prefer_independent = nullptr);
 
 // Assemble the mechanism at t: initial coordinates from the model, a partition, the position
 // problem solved, and initial rates consistent with the constraints, as close as possible (least

@@ -4,6 +4,10 @@
 //                 calls it (camber::MultibodyOde::rhs on an assembled Data<double>, state from
 //                 MultibodyOde::stateVector), for every models/benchmarks/*.json and for an
 //                 in-memory IFToMM A02 four-bar with N = 12 windows (2N+1 = 25 rods).
+//   rhs-integrated/<model>  the mean cost of the RHS evaluations CVODES makes while it
+//                 integrates the reference run (closed loops: with the Newton corrections of
+//                 the position problem at trial states); counters us_per_rhs, newton_avg.
+//   stage/<model>/<stage>  the stages of one evaluation separately (four-bar N = 12 and 40).
 //   sim/<model>   wall time of a full camber::simulate() of every bundled model with the
 //                 options of its "run" block (study_t_end when present, else t_end; dt_out;
 //                 rtol; atol), with counters: integrator steps, RHS evaluations, simulated
@@ -154,6 +158,65 @@ void benchRhs(benchmark::State& state, const camber::Model* m) {
   state.counters["newton_it"] = d.newton_iterations;
 }
 
+// Supplement to rhs/: the mean cost of the RHS evaluations that CVODES really makes while it
+// integrates the model's reference run (the integration loop of camber::simulate without the
+// output recording and the partition health check). At CVODES' trial states the dependent
+// coordinates of a closed loop start Newton from a first-order prediction off the last accepted
+// step and need one or more corrections, which the assembled state of rhs/ does not.
+class TimedOde : public camber::OdeSystem {
+ public:
+  explicit TimedOde(camber::MultibodyOde& ode, const camber::Data<double>& d) : ode_(ode), d_(d) {}
+  int size() const override { return ode_.size(); }
+  void rhs(double t, const double* y, double* ydot) override {
+    const auto w0 = std::chrono::steady_clock::now();
+    ode_.rhs(t, y, ydot);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    ++calls;
+    newton += d_.newton_iterations;
+  }
+  double seconds = 0.0;
+  long calls = 0, newton = 0;
+
+ private:
+  camber::MultibodyOde& ode_;
+  const camber::Data<double>& d_;
+};
+
+void benchRhsIntegrated(benchmark::State& state, const camber::Model* m, RunSpec run) {
+  double seconds = 0.0;
+  long calls = 0, newton = 0;
+  for (auto _ : state) {
+    camber::Data<double> d(*m);
+    try {
+      camber::assemble(d);
+      camber::MultibodyOde ode(d, camber::SolverOptions{});
+      TimedOde timed(ode, d);
+      camber::IntegratorOptions io;
+      io.rtol = run.rtol;
+      io.atol = run.atol;
+      std::vector<double> y, yacc(static_cast<size_t>(ode.size()));
+      ode.stateVector(y);
+      camber::CvodesIntegrator cv(timed, io);
+      cv.init(0.0, y.data(), run.t_end);
+      for (double t = 0.0; t < run.t_end - 1e-12;) {
+        t = cv.step();
+        cv.interpolate(t, yacc.data());
+        ode.kinematics(t, yacc.data());
+        ode.accept();
+      }
+      seconds += timed.seconds;
+      calls += timed.calls;
+      newton += timed.newton;
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+  }
+  state.counters["rhs_calls"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
+  state.counters["newton_avg"] = calls ? static_cast<double>(newton) / static_cast<double>(calls) : 0.0;
+  state.counters["us_per_rhs"] = calls ? 1e6 * seconds / static_cast<double>(calls) : 0.0;
+}
+
 // The stages of one RHS evaluation separately (where the time goes), on the assembled state.
 // Every stage is idempotent there, so it can be repeated on its own.
 enum class Stage { PositionKinematics, Constraints, DependentLu, Velocity, Bias, Forces, Dynamics };
@@ -258,6 +321,15 @@ void registerAll() {
   for (const Entry& e : entries)
     benchmark::RegisterBenchmark(("rhs/" + e.stem).c_str(), benchRhs, e.model)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("rhs/a02-four-bar-n12", benchRhs, fb12_model)->Unit(benchmark::kMicrosecond);
+
+  const RunSpec fb12_run = runSpec(fb12);
+  for (const Entry& e : entries)
+    benchmark::RegisterBenchmark(("rhs-integrated/" + e.stem).c_str(), benchRhsIntegrated, e.model, e.run)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  benchmark::RegisterBenchmark("rhs-integrated/a02-four-bar-n12", benchRhsIntegrated, fb12_model, fb12_run)
+      ->Unit(benchmark::kMillisecond)
+      ->Iterations(1);
 
   // Stage breakdown for the two larger closed-loop mechanisms.
   const std::pair<const char*, Stage> stages[] = {

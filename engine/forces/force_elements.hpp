@@ -7,6 +7,8 @@
 #include "engine/core/scalar.hpp"
 #include "engine/model/time_function.hpp"
 #include "engine/multibody/data.hpp"
+#include "engine/tires/contact.hpp"
+#include "engine/tires/pac2002.hpp"
 
 namespace camber {
 
@@ -30,6 +32,20 @@ S piecewiseLinear(const std::vector<double>& x, const std::vector<double>& y, co
   while (i + 2 < x.size() && vv > x[i + 1]) ++i;
   const double slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
   return S(y[i]) + S(slope) * (v - S(x[i]));
+}
+
+// The paper's damper (Fig. 2b): tension force, slopes c1/c2 in rebound (v > 0) with the knee at
+// v11 > 0, c3/c4 in compression (v < 0) with the knee at v22 < 0. The branch is chosen on the
+// value of v, so AD derivatives are the one-sided ones of the active segment.
+template <class S>
+S kneeDamper(const Data<S>& d, const ForceElement& e, const S& v) {
+  const double vv = value(v);
+  if (vv >= 0) {
+    const S v11 = d.val(e.v11);
+    return vv <= value(v11) ? S(d.val(e.c1) * v) : S(d.val(e.c1) * v11 + d.val(e.c2) * (v - v11));
+  }
+  const S v22 = d.val(e.v22);
+  return vv >= value(v22) ? S(d.val(e.c3) * v) : S(d.val(e.c3) * v22 + d.val(e.c4) * (v - v22));
 }
 
 namespace detail {
@@ -110,8 +126,9 @@ ElementState<S> elementState(const Data<S>& d, size_t element) {
       const Vec3<S> dv = Pb - Pa;
       st.length = sqrt(dv.dot(dv));
       st.rate = dv.dot(vb - va) / st.length;
-      const S damper = e.damper_v.empty() ? d.val(e.damping) * st.rate
-                                          : piecewiseLinear(e.damper_v, e.damper_f, st.rate);
+      const S damper = e.knee_damper       ? kneeDamper(d, e, st.rate)
+                       : e.damper_v.empty() ? d.val(e.damping) * st.rate
+                                            : piecewiseLinear(e.damper_v, e.damper_f, st.rate);
       st.force = d.val(e.stiffness) * (st.length - d.val(e.free_length)) + damper + d.val(e.preload);
       break;
     }
@@ -133,9 +150,70 @@ ElementState<S> elementState(const Data<S>& d, size_t element) {
     }
     case ForceElement::Kind::AppliedForce:
     case ForceElement::Kind::AppliedTorque:
+    case ForceElement::Kind::Tire:
+    case ForceElement::Kind::DriveTorque:
       break;
   }
   return st;
+}
+
+// Forward speed of a body: its centre-of-mass velocity along its own x axis.
+template <class S>
+S forwardSpeed(const Data<S>& d, int body) {
+  const int n = detail::nodeOf(d, body);
+  if (n < 0) return S(0);
+  const Vec6<S>& Z = d.Z[static_cast<size_t>(n)];
+  const Vec3<S> vG = Z.template head<3>() + Z.template tail<3>().cross(d.c[static_cast<size_t>(body)]);
+  return d.R[static_cast<size_t>(n)].col(0).dot(vG);
+}
+
+// Pacejka tire on a spinning wheel body: rigid-disk contact with the road, slips from the
+// wheel-centre velocity and spin rate, PAC2002 forces and moments applied at the contact point.
+template <class S>
+void tireForces(Data<S>& d, size_t k) {
+  const ForceElement& e = d.model->forces[k];
+  const TireProperties& tp = *e.tire;
+  TireReport<S>& rep = d.tires[k];
+  const int n = detail::nodeOf(d, e.body_a);
+  const Vec3<S> C = detail::bodyPoint(d, e.body_a, e.pa);
+  const Vec3<S> a = detail::bodyVector(d, e.body_a, e.axis);
+  const ContactGeometry<S> g = diskContact<S>(C, a, tp.UNLOADED_RADIUS, d.model->road);
+  rep = TireReport<S>{};
+  rep.gamma = g.gamma;
+  rep.depth = g.depth;
+  if (!g.in_contact || n < 0) return;
+  const Vec6<S>& Z = d.Z[static_cast<size_t>(n)];
+  const Vec3<S> w = Z.template tail<3>();
+  const Vec3<S> v = Z.template head<3>() + w.cross(C);
+  const S fz = verticalForce(tp, g.depth, penetrationRate(g, v));
+  if (value(fz) <= 0) return;
+  const S re = effectiveRollingRadius(tp, g.depth);
+  const SlipState<S> sl = slipState(g, v, S(w.dot(a)), re);
+  const TireForces<S> f = pac2002Forces<S>(tp, fz, sl.kappa, sl.alpha, g.gamma, sl.vx, d.model->road.mu, e.side);
+  const TireWrench<S> wr = tireWrenchWorld(g, f);
+  detail::addPointForce(d, e.body_a, Vec3<S>(g.point), Vec3<S>(wr.force));
+  detail::addTorque(d, e.body_a, Vec3<S>(wr.moment));
+  rep.fx = f.fx; rep.fy = f.fy; rep.fz = f.fz; rep.mx = f.mx; rep.my = f.my; rep.mz = f.mz;
+  rep.kappa = sl.kappa;
+  rep.alpha = sl.alpha;
+  rep.contact = true;
+}
+
+// PI speed controllers: torque from the speed error and its integral (state xc), smoothly
+// saturated at ±limit (T = L tanh(T_pi / L)); the integral's rate is the speed error.
+template <class S>
+void controllerTorques(Data<S>& d) {
+  using std::tanh;
+  const Model& m = *d.model;
+  for (size_t c = 0; c < m.controllers.size(); ++c) {
+    const SpeedController& sc = m.controllers[c];
+    const Eigen::Index ci = static_cast<Eigen::Index>(c);
+    const S err = d.val(sc.target) - forwardSpeed(d, sc.body);
+    const S L = d.val(sc.limit);
+    const S raw = d.val(sc.kp) * err + d.val(sc.ki) * d.xc(ci);
+    d.controller_torque(ci) = L * tanh(raw / L);
+    d.xc_dot(ci) = err;
+  }
 }
 
 template <class S>
@@ -148,6 +226,7 @@ void computeForces(Data<S>& d) {
     d.F[i] << f, d.c[i].cross(f);
   }
   d.Qjoint.setZero();
+  controllerTorques(d);
   auto resolve = [&](const Real& r) { return d.val(r); };
   for (size_t k = 0; k < m.forces.size(); ++k) {
     const ForceElement& e = m.forces[k];
@@ -186,6 +265,18 @@ void computeForces(Data<S>& d) {
           detail::addTorque(d, e.body_a, v);
         break;
       }
+      case ForceElement::Kind::Tire:
+        tireForces(d, k);
+        break;
+      case ForceElement::Kind::DriveTorque: {
+        // Equal share of the controller torque about the wheel axis, reacted on the carrier.
+        const SpeedController& sc = m.controllers[static_cast<size_t>(e.controller)];
+        const S T = d.controller_torque(e.controller) / S(static_cast<double>(sc.outputs.size()));
+        const Vec3<S> a = detail::bodyVector(d, e.body_a, e.axis);
+        detail::addTorque(d, e.body_a, Vec3<S>(a * T));
+        detail::addTorque(d, e.body_b, Vec3<S>(-a * T));
+        break;
+      }
     }
   }
 }
@@ -197,7 +288,8 @@ S potentialEnergy(const Data<S>& d) {
   for (size_t i = 0; i < m.bodies.size(); ++i) V -= d.mass[i] * d.gravity.dot(d.c[i]);
   for (size_t k = 0; k < m.forces.size(); ++k) {
     const ForceElement& e = m.forces[k];
-    if (e.kind == ForceElement::Kind::AppliedForce || e.kind == ForceElement::Kind::AppliedTorque)
+    if (e.kind != ForceElement::Kind::PointSpringDamper && e.kind != ForceElement::Kind::JointSpringDamper &&
+        e.kind != ForceElement::Kind::TorsionSpring)
       continue;
     const ElementState<S> st = elementState(d, k);
     const S dl = st.length - d.val(e.free_length);

@@ -24,6 +24,7 @@ void MultibodyOde::kinematics(double t, const double* y) {
     d_.z(ind[i]) = y[i];
     d_.zd(ind[i]) = y[ni + i];
   }
+  for (Eigen::Index c = 0; c < d_.xc.size(); ++c) d_.xc(c) = y[2 * ni + static_cast<size_t>(c)];
   predict(t);
   solvePosition(d_, t, so_);
   solveVelocity(d_);
@@ -44,6 +45,7 @@ void MultibodyOde::rhs(double t, const double* y, double* ydot) {
     ydot[i] = y[ni + i];
     ydot[ni + i] = d_.zdd_i(static_cast<Eigen::Index>(i));
   }
+  for (Eigen::Index c = 0; c < d_.xc.size(); ++c) ydot[2 * ni + static_cast<size_t>(c)] = d_.xc_dot(c);
 }
 
 void MultibodyOde::accept() {
@@ -54,11 +56,12 @@ void MultibodyOde::accept() {
 
 void MultibodyOde::stateVector(std::vector<double>& y) const {
   const auto& ind = d_.part.indep;
-  y.resize(2 * ind.size());
+  y.resize(2 * ind.size() + static_cast<size_t>(d_.xc.size()));
   for (size_t i = 0; i < ind.size(); ++i) {
     y[i] = d_.z(ind[i]);
     y[ind.size() + i] = d_.zd(ind[i]);
   }
+  for (Eigen::Index c = 0; c < d_.xc.size(); ++c) y[2 * ind.size() + static_cast<size_t>(c)] = d_.xc(c);
 }
 
 const Channel* SimulationResult::find(const std::string& name) const {
@@ -90,7 +93,17 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
   }
   for (size_t e = 0; e < m.forces.size(); ++e) {
     const ForceElement& fe = m.forces[e];
-    if (fe.kind == ForceElement::Kind::AppliedForce || fe.kind == ForceElement::Kind::AppliedTorque) continue;
+    if (fe.kind == ForceElement::Kind::Tire) {
+      const TireReport<double>& t = d.tires[e];
+      const std::string p = "tire." + fe.name + ".";
+      add(p + "fx", "N", t.fx); add(p + "fy", "N", t.fy); add(p + "fz", "N", t.fz);
+      add(p + "mz", "N m", t.mz); add(p + "slip", "-", t.kappa); add(p + "alpha", "rad", t.alpha);
+      add(p + "camber", "rad", t.gamma);
+      continue;
+    }
+    if (fe.kind == ForceElement::Kind::AppliedForce || fe.kind == ForceElement::Kind::AppliedTorque ||
+        fe.kind == ForceElement::Kind::DriveTorque)
+      continue;
     const ElementState<double> st = elementState(d, e);
     const bool lin = fe.kind == ForceElement::Kind::PointSpringDamper ||
                      (fe.kind == ForceElement::Kind::JointSpringDamper &&
@@ -157,7 +170,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
     // Outputs inside the step just taken, by dense interpolation.
     while (out_index <= n_out && out_time(out_index) <= t + 1e-12) {
       cv.interpolate(out_time(out_index), yout.data());
-      ode.kinematics(out_time(out_index), yout.data());
+      ode.evaluate(out_time(out_index), yout.data());
       rec.record(d, res.channels);
       ++out_index;
     }
@@ -165,7 +178,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
       // A final output at t_end when dt_out does not divide the interval.
       if (std::abs(res.channels[0].values.back() - opt.t_end) > 1e-9) {
         cv.interpolate(opt.t_end, yout.data());
-        ode.kinematics(opt.t_end, yout.data());
+        ode.evaluate(opt.t_end, yout.data());
         rec.record(d, res.channels);
       }
       end_out = true;

@@ -15,7 +15,10 @@ namespace camber {
 class MultibodyOde : public OdeSystem {
  public:
   MultibodyOde(Data<double>& d, SolverOptions so) : d_(d), so_(so) { accept(); }
-  int size() const override { return 2 * static_cast<int>(d_.part.indep.size()); }
+  // y = [z_i; ż_i; x_c]: independent coordinates, their rates, controller states.
+  int size() const override {
+    return 2 * static_cast<int>(d_.part.indep.size()) + static_cast<int>(d_.xc.size());
+  }
   void rhs(double t, const double* y, double* ydot) override;
   // Evaluate positions and velocities only (no dynamics) at (t, y).
   void kinematics(double t, const double* y);

@@ -1,6 +1,7 @@
 #include "engine/io/model_loader.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <filesystem>
 #include <functional>
 #include <set>
 
@@ -9,6 +10,22 @@
 
 namespace camber {
 namespace {
+
+Road parseRoad(const JsonIn& j, const Model& m) {
+  j.allowKeys({"mu", "bumps", "description"});
+  Road r;
+  if (j.has("mu")) r.mu = j["mu"].constant(&m);
+  if (j.has("bumps")) {
+    const JsonIn bs = j["bumps"];
+    for (size_t i = 0; i < bs.size(); ++i) {
+      const JsonIn b = bs.at(i);
+      b.allowKeys({"x_start", "length", "height"});
+      r.bumps.push_back(SpeedBump{b["x_start"].constant(&m), b["length"].constant(&m), b["height"].constant(&m)});
+    }
+  }
+  validateRoad(r, j.file(), j.pointer());
+  return r;
+}
 
 JointType parseJointType(const JsonIn& j) {
   const std::string s = j.string();
@@ -122,7 +139,7 @@ class Builder {
 
   Model build(const std::map<std::string, double>& overrides) {
     root_.allowKeys({"name", "description", "gravity", "parameters", "bodies", "joints",
-                     "constraints", "drivers", "forces", "units", "run"});
+                     "constraints", "drivers", "forces", "units", "run", "road", "controllers", "vehicle"});
     if (root_.has("run")) root_["run"].allowKeys({"t_end", "study_t_end", "dt_out", "rtol", "atol", "description"});
     if (root_.has("units") && root_["units"].string() != "SI")
       root_["units"].fail("only \"SI\" units are supported (m, kg, s, N, rad)");
@@ -136,7 +153,14 @@ class Builder {
     if (root_.has("constraints")) constraints();
     m_.driven.assign(static_cast<size_t>(m_.nq()), -1);
     if (root_.has("drivers")) drivers();
+    if (root_.has("road")) m_.road = parseRoad(root_["road"], m_);
+    if (root_.has("controllers")) controllers();
     if (root_.has("forces")) forces();
+    if (root_.has("vehicle")) vehicle();
+    for (size_t c = 0; c < m_.controllers.size(); ++c)
+      if (m_.controllers[c].outputs.empty())
+        throw InputError(m_.file, "/controllers/" + std::to_string(c),
+                         "controller \"" + m_.controllers[c].name + "\" drives no wheel (add a drive_torque force naming it)");
     return std::move(m_);
   }
 
@@ -488,7 +512,7 @@ class Builder {
       e.free_length = Real{};
       if (type == "spring_damper") {
         f.allowKeys({"name", "type", "body_a", "point_a", "body_b", "point_b", "stiffness", "free_length",
-                     "damping", "damper_table", "preload", "description"});
+                     "damping", "damper_table", "damper", "preload", "description"});
         e.kind = ForceElement::Kind::PointSpringDamper;
         e.body_a = bodyRef(f["body_a"]);
         e.body_b = bodyRef(f["body_b"]);
@@ -503,6 +527,10 @@ class Builder {
         if (f.has("damping")) e.damping = f["damping"].real(m_);
         if (e.damping.value < 0) f["damping"].fail("damping must not be negative [N s/m]");
         if (f.has("damper_table")) damperTable(f["damper_table"], e);
+        if (f.has("damper")) {
+          if (f.has("damping") || f.has("damper_table")) f.fail("give one of damping, damper_table or damper");
+          kneeDamper(f["damper"], e);
+        }
         if (f.has("preload")) e.preload = f["preload"].real(m_);
       } else if (type == "joint_spring_damper") {
         f.allowKeys({"name", "type", "joint", "coordinate", "stiffness", "neutral", "damping", "preload", "description"});
@@ -547,12 +575,99 @@ class Builder {
         const std::string axes = f.has("axes") ? f["axes"].string() : "ground";
         if (axes != "ground" && axes != "body") f["axes"].fail("expected \"ground\" or \"body\"");
         e.body_axes = axes == "body";
+      } else if (type == "tire") {
+        f.allowKeys({"name", "type", "body", "center", "axis", "side", "property_file", "description"});
+        e.kind = ForceElement::Kind::Tire;
+        e.body_a = bodyRef(f["body"]);
+        if (e.body_a < 0) f["body"].fail("a tire needs a wheel body, not ground");
+        e.pa = f["center"].vec3(&m_);
+        e.axis = f["axis"].unitVec3(&m_);
+        const std::string side = f["side"].string();
+        if (side != "left" && side != "right") f["side"].fail("expected \"left\" or \"right\"");
+        e.side = side == "left" ? TireSide::Left : TireSide::Right;
+        const std::filesystem::path base = std::filesystem::path(m_.file).parent_path();
+        const std::filesystem::path tir = base / f["property_file"].string();
+        try {
+          e.tire = std::make_shared<const TireProperties>(loadTirFile(tir));
+        } catch (const InputError& err) {
+          f["property_file"].fail(std::string("cannot use the tire property file: ") + err.what());
+        }
+      } else if (type == "drive_torque") {
+        f.allowKeys({"name", "type", "controller", "wheel", "carrier", "axis", "description"});
+        e.kind = ForceElement::Kind::DriveTorque;
+        const std::string cn = f["controller"].string();
+        for (size_t c = 0; c < m_.controllers.size(); ++c)
+          if (m_.controllers[c].name == cn) e.controller = static_cast<int>(c);
+        if (e.controller < 0) f["controller"].fail("unknown controller \"" + cn + "\" (declare it under /controllers)");
+        e.body_a = bodyRef(f["wheel"]);
+        e.body_b = bodyRef(f["carrier"]);
+        if (e.body_a < 0) f["wheel"].fail("the driven wheel cannot be ground");
+        e.axis = f["axis"].unitVec3(&m_);
+        m_.controllers[static_cast<size_t>(e.controller)].outputs.push_back(static_cast<int>(m_.forces.size()));
       } else {
         f["type"].fail("unknown force element \"" + type +
-                       "\" (expected spring_damper, joint_spring_damper, torsion_spring, applied_force, applied_torque)");
+                       "\" (expected spring_damper, joint_spring_damper, torsion_spring, applied_force, "
+                       "applied_torque, tire, drive_torque)");
       }
       m_.forces.push_back(e);
     }
+  }
+
+  // The paper's piecewise-linear damper: slopes c1..c4 [N s/m], knees v11 > 0 > v22 [m/s].
+  void kneeDamper(const JsonIn& j, ForceElement& e) const {
+    j.allowKeys({"c1", "c2", "c3", "c4", "v11", "v22"});
+    e.knee_damper = true;
+    e.c1 = j["c1"].real(m_);
+    e.c2 = j["c2"].real(m_);
+    e.c3 = j["c3"].real(m_);
+    e.c4 = j["c4"].real(m_);
+    e.v11 = j["v11"].real(m_);
+    e.v22 = j["v22"].real(m_);
+    for (const char* c : {"c1", "c2", "c3", "c4"})
+      if (!(j[c].real(m_).value >= 0)) j[c].fail(std::string("damper slope ") + c + " must not be negative [N s/m]");
+    if (!(e.v11.value > 0)) j["v11"].fail("the rebound knee v11 must be positive [m/s] (knees inverted?)");
+    if (!(e.v22.value < 0)) j["v22"].fail("the compression knee v22 must be negative [m/s] (knees inverted?)");
+  }
+
+  void controllers() {
+    const JsonIn cs = root_["controllers"];
+    for (size_t i = 0; i < cs.size(); ++i) {
+      const JsonIn c = cs.at(i);
+      c.allowKeys({"name", "type", "body", "target_speed", "kp", "ki", "torque_limit", "description"});
+      if (c["type"].string() != "speed_pi") c["type"].fail("unknown controller type (expected speed_pi)");
+      SpeedController sc;
+      sc.name = c["name"].string();
+      sc.body = bodyRef(c["body"]);
+      if (sc.body < 0) c["body"].fail("the controlled body cannot be ground");
+      sc.target = c["target_speed"].real(m_);
+      sc.kp = c["kp"].real(m_);
+      sc.ki = c["ki"].real(m_);
+      sc.limit = c["torque_limit"].real(m_);
+      if (sc.target.value < 0) c["target_speed"].fail("target speed must not be negative [m/s]");
+      if (!(sc.limit.value > 0)) c["torque_limit"].fail("torque limit must be positive [N m]");
+      if (sc.kp.value < 0 || sc.ki.value < 0) c.fail("controller gains must not be negative");
+      m_.controllers.push_back(sc);
+    }
+  }
+
+  void vehicle() {
+    const JsonIn v = root_["vehicle"];
+    v.allowKeys({"bodywork", "steering", "cyclic", "spin", "description"});
+    m_.vehicle.present = true;
+    m_.vehicle.bodywork = bodyRef(v["bodywork"]);
+    if (m_.vehicle.bodywork < 0) v["bodywork"].fail("the bodywork cannot be ground");
+    if (v.has("steering")) {
+      m_.vehicle.steering_coord = coordRef(v["steering"]);
+      if (m_.driven[static_cast<size_t>(m_.vehicle.steering_coord)] < 0)
+        v["steering"].fail("the steering coordinate must be kinematically driven (add a driver)");
+    }
+    auto list = [&](const char* key, std::vector<int>& out) {
+      if (!v.has(key)) return;
+      const JsonIn l = v[key];
+      for (size_t i = 0; i < l.size(); ++i) out.push_back(coordRef(l.at(i)));
+    };
+    list("cyclic", m_.vehicle.cyclic);
+    list("spin", m_.vehicle.spin);
   }
 
   void damperTable(const JsonIn& t, ForceElement& e) const {
@@ -577,6 +692,10 @@ Model buildModel(const nlohmann::json& doc, const std::string& file,
                  const std::map<std::string, double>& overrides) {
   Builder b(doc, file);
   return b.build(overrides);
+}
+
+Road parseRoadJson(const nlohmann::json& j, const std::string& file, const std::string& pointer) {
+  return parseRoad(JsonIn(j, file, pointer), Model{});
 }
 
 Model loadModel(const std::string& path, const std::map<std::string, double>& overrides) {

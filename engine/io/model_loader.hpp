@@ -17,4 +17,7 @@ Model loadModel(const std::string& path, const std::map<std::string, double>& ov
 Model buildModel(const nlohmann::json& doc, const std::string& file,
                  const std::map<std::string, double>& overrides = {});
 
+// A road description {"mu": ..., "bumps": [{"x_start", "length", "height"}]} (maneuvers use it).
+Road parseRoadJson(const nlohmann::json& j, const std::string& file, const std::string& pointer);
+
 }  // namespace camber

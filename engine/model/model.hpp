@@ -9,10 +9,14 @@
 // data are published). Hence the local frame of every node coincides with ground at the
 // reference configuration, and body-fixed data need no transformation before use.
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "engine/road/road.hpp"
+#include "engine/tires/tir_file.hpp"
 
 namespace camber {
 
@@ -117,7 +121,9 @@ struct ForceElement {
     JointSpringDamper,  // on one joint coordinate
     TorsionSpring,      // relative rotation of two bodies about an axis
     AppliedForce,       // force vector (function of time) on a body point
-    AppliedTorque       // torque vector (function of time) on a body
+    AppliedTorque,      // torque vector (function of time) on a body
+    Tire,               // Pacejka tire on a wheel body, contact with Model::road
+    DriveTorque         // torque of a speed controller on a wheel, reacted on its carrier
   } kind = Kind::PointSpringDamper;
   std::string name;
   int body_a = -1, body_b = -1;        // body indices (-1 ground)
@@ -125,9 +131,37 @@ struct ForceElement {
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX(), ref = Eigen::Vector3d::UnitY();
   Real stiffness, free_length, damping, preload;
   std::vector<double> damper_v, damper_f;  // tabulated damper force(velocity), if not empty
+  // Piecewise-linear damper of the paper (Fig. 2b), force as tension (positive in rebound):
+  // v ≥ 0 (extension, rebound): c1 v up to v11, then slope c2;
+  // v < 0 (compression): c3 v down to v22 (< 0), then slope c4. Continuous at the knees.
+  bool knee_damper = false;
+  Real c1, c2, c3, c4, v11, v22;
+  // Tire: wheel centre and spin axis (reference), side, properties.
+  std::shared_ptr<const TireProperties> tire;
+  TireSide side = TireSide::Left;
+  int controller = -1;                     // DriveTorque: which controller
   int coord = -1;                          // JointSpringDamper
   TimeFunction fx, fy, fz;                 // applied load components, ground axes
   bool body_axes = false;                  // applied load components in body axes
+};
+
+// PI speed controller: drive torque T = kp (v* - v) + ki ∫(v* - v) dt, clipped at ±limit,
+// v the forward speed of `body` (its com velocity along its own x axis). Its integral is an
+// extra state of the equations of motion.
+struct SpeedController {
+  std::string name;
+  int body = -1;
+  Real target, kp, ki, limit;
+  std::vector<int> outputs;  // DriveTorque force elements it drives (torque split equally)
+};
+
+// Which bodies and coordinates are "the vehicle" (for vehicle channels and maneuvers).
+struct VehicleInfo {
+  bool present = false;
+  int bodywork = -1;            // body whose accelerations and attitude are reported
+  int steering_coord = -1;      // kinematically driven steering actuator coordinate δ
+  std::vector<int> cyclic;      // coordinates free in equilibrium (x, y, yaw, wheel spins)
+  std::vector<int> spin;        // wheel spin coordinates (rates solved in equilibrium)
 };
 
 struct Model {
@@ -143,6 +177,9 @@ struct Model {
   std::vector<Driver> drivers;
   std::vector<ForceElement> forces;
   std::vector<int> driven;  // driven[k] = driver index of coordinate k, or -1
+  std::vector<SpeedController> controllers;
+  Road road;
+  VehicleInfo vehicle;
 
   int nq() const { return static_cast<int>(nodes.size()); }
   int ncons() const { return static_cast<int>(rows.size()); }

@@ -19,6 +19,14 @@ struct Partition {
   double rcond = 1.0;  // reciprocal condition estimate of Φ_d when chosen
 };
 
+// Per-tire results of the force stage (for output channels and checks).
+template <class S>
+struct TireReport {
+  S fx = S(0), fy = S(0), fz = S(0), mx = S(0), my = S(0), mz = S(0);
+  S kappa = S(0), alpha = S(0), gamma = S(0), depth = S(0);
+  bool contact = false;
+};
+
 template <class S>
 struct Data {
   explicit Data(const Model& m);
@@ -56,6 +64,9 @@ struct Data {
   // generalized forces applied directly to joint coordinates.
   std::vector<Vec6<S>> F;
   VecX<S> Qjoint;
+  std::vector<TireReport<S>> tires;  // indexed like Model::forces (used for tire elements)
+  // Controller states (integrals of the speed error) and their rates; controller torques.
+  VecX<S> xc, xc_dot, controller_torque;
 
   // Dynamics stage: tree mass matrix and force vector, velocity transformation z' = R z'_i + k,
   // and Maggi's reduced system M̂ z̈_i = Q̂.

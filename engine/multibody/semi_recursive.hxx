@@ -29,6 +29,11 @@ Data<S>::Data(const Model& m) : model(&m) {
   J.assign(nb, Mat3<S>::Zero());
   F.assign(nb, Vec6<S>::Zero());
   Qjoint = VecX<S>::Zero(ni);
+  tires.assign(m.forces.size(), TireReport<S>{});
+  const Eigen::Index nc = static_cast<Eigen::Index>(m.controllers.size());
+  xc = VecX<S>::Zero(nc);
+  xc_dot = VecX<S>::Zero(nc);
+  controller_torque = VecX<S>::Zero(nc);
   phi = VecX<S>::Zero(mc);
   phi_bias = VecX<S>::Zero(mc);
   phi_z = MatX<S>::Zero(mc, ni);

@@ -1,50 +1,112 @@
-// camber study DIR: Camber's main job on the bundled models. For now: simulate every bundled
-// benchmark mechanism and print a summary table.
+// camber study: Camber's main job on the bundled models. The coach through the step steer and
+// the speed bumps with a short summary, then the benchmark mechanisms' validation table.
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "engine/integration/simulation.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_loader.hpp"
-#include "engine/integration/simulation.hpp"
+#include "engine/maneuvers/maneuver.hpp"
 
 namespace camber::app {
 
-void registerStudy(CLI::App& app) {
-  auto* cmd = app.add_subcommand("study", "Run Camber's main job on the bundled models and print a summary");
-  static std::string dir = "models/benchmarks";
-  cmd->add_option("dir", dir, "Folder with benchmark models (each may carry a \"run\" block)")->capture_default_str()
-      ->check(CLI::ExistingDirectory);
-  cmd->callback([] {
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(dir))
-      if (e.path().extension() == ".json") files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    std::printf("%-26s %4s %5s %9s %8s %8s %12s %12s %9s\n", "model", "DOF", "red.", "t_end[s]", "steps",
-                "evals", "|dE|max[J]", "residual[m]", "wall[s]");
-    for (const auto& f : files) {
-      const Model m = loadModel(f.string());
-      // The model file's optional "run" block gives its reference run (t_end, dt_out, tolerances).
-      SimulationOptions opt;
-      opt.t_end = 10.0;
-      opt.dt_out = 0.01;
-      const nlohmann::json doc = JsonIn::parseFile(f.string());
-      if (doc.contains("run")) {
-        const auto& r = doc["run"];
-        opt.t_end = r.value("study_t_end", r.value("t_end", opt.t_end));
-        opt.dt_out = r.value("dt_out", opt.dt_out);
-        opt.integrator.rtol = r.value("rtol", opt.integrator.rtol);
-        opt.integrator.atol = r.value("atol", opt.integrator.atol);
-      }
-      const SimulationResult res = simulate(m, opt);
-      const auto& E = res.find("energy.total")->values;
-      double drift = 0;
-      for (double e : E) drift = std::max(drift, std::abs(e - E.front()));
-      std::printf("%-26s %4d %5d %9.4g %8ld %8ld %12.3e %12.3e %9.3f\n", f.stem().string().c_str(), res.info.dof(),
-                  res.info.redundant(), opt.t_end, res.stats.steps, res.rhs_evaluations, drift,
-                  res.max_position_residual, res.wall_seconds);
+namespace {
+
+double meanOver(const SimulationResult& r, const std::string& ch, double t0, double t1) {
+  const auto& t = r.find("t")->values;
+  const auto& v = r.find(ch)->values;
+  double s = 0;
+  int n = 0;
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= t0 && t[i] <= t1) { s += v[i]; ++n; }
+  return n ? s / n : 0.0;
+}
+
+double minTireLoad(const SimulationResult& r, std::string* which) {
+  double lo = 1e300;
+  for (const Channel& c : r.channels) {
+    if (c.name.rfind("tire.", 0) != 0 || c.name.size() < 3 || c.name.substr(c.name.size() - 3) != ".fz") continue;
+    for (double v : c.values)
+      if (v < lo) { lo = v; *which = c.name; }
+  }
+  return lo;
+}
+
+void coachStudy(const std::string& model_file, const std::string& maneuver_dir) {
+  const Model coach = loadModel(model_file);
+  std::printf("== %s (%s)\n", coach.name.c_str(), model_file.c_str());
+  for (const char* mf : {"step-steer.json", "speed-bumps.json"}) {
+    const std::string path = (std::filesystem::path(maneuver_dir) / mf).string();
+    const Maneuver man = loadManeuver(path);
+    const Model m = applyManeuver(coach, man);
+    const SimulationResult r = simulate(m, maneuverOptions(man));
+    std::string tire;
+    const double fzmin = minTireLoad(r, &tire);
+    std::printf("-- %s: %d DOF, %ld steps, %.2f s wall for %.2f s simulated (%.0fx real time), equilibrium in %d Newton iterations\n",
+                man.name.c_str(), r.info.dof(), r.stats.steps, r.wall_seconds, man.t_end,
+                man.t_end / r.wall_seconds, r.equilibrium_iterations);
+    if (man.kind == Maneuver::Kind::StepSteer) {
+      const double ay = meanOver(r, "vehicle.ay", man.t_end - 0.5, man.t_end);
+      const double roll = meanOver(r, "vehicle.roll", man.t_end - 0.5, man.t_end);
+      const double yr = meanOver(r, "vehicle.yaw_rate", man.t_end - 0.5, man.t_end);
+      std::printf("   steady lateral acceleration %.3f m/s² (%.3f g), yaw rate %.4f rad/s, roll %.3f deg, roll gradient %.2f deg/g\n",
+                  ay, ay / 9.81, yr, roll * 57.29578, ay != 0 ? roll * 57.29578 / (ay / 9.81) : 0.0);
+    } else {
+      const auto& az = r.find("vehicle.az")->values;
+      double lo = 0, hi = 0;
+      for (double v : az) { lo = std::min(lo, v); hi = std::max(hi, v); }
+      std::printf("   bodywork vertical acceleration: peak %.3f m/s² (%.3f g), min %.3f m/s² (%.3f g)\n", hi, hi / 9.81, lo, lo / 9.81);
     }
+    std::printf("   minimum tire load %.0f N (%s)\n", fzmin, tire.c_str());
+    for (const std::string& ev : r.events) std::printf("   event: %s\n", ev.c_str());
+  }
+}
+
+void benchmarkStudy(const std::string& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::printf("== benchmark mechanisms (%s)\n", dir.c_str());
+  std::printf("%-26s %4s %5s %9s %8s %8s %12s %12s %9s\n", "model", "DOF", "red.", "t_end[s]", "steps",
+              "evals", "|dE|max[J]", "residual[m]", "wall[s]");
+  for (const auto& f : files) {
+    const Model m = loadModel(f.string());
+    // The model file's optional "run" block gives its reference run (t_end, dt_out, tolerances).
+    SimulationOptions opt;
+    opt.t_end = 10.0;
+    opt.dt_out = 0.01;
+    const nlohmann::json doc = JsonIn::parseFile(f.string());
+    if (doc.contains("run")) {
+      const auto& r = doc["run"];
+      opt.t_end = r.value("study_t_end", r.value("t_end", opt.t_end));
+      opt.dt_out = r.value("dt_out", opt.dt_out);
+      opt.integrator.rtol = r.value("rtol", opt.integrator.rtol);
+      opt.integrator.atol = r.value("atol", opt.integrator.atol);
+    }
+    const SimulationResult res = simulate(m, opt);
+    const auto& E = res.find("energy.total")->values;
+    double drift = 0;
+    for (double e : E) drift = std::max(drift, std::abs(e - E.front()));
+    std::printf("%-26s %4d %5d %9.4g %8ld %8ld %12.3e %12.3e %9.3f\n", f.stem().string().c_str(), res.info.dof(),
+                res.info.redundant(), opt.t_end, res.stats.steps, res.rhs_evaluations, drift,
+                res.max_position_residual, res.wall_seconds);
+  }
+}
+
+}  // namespace
+
+void registerStudy(CLI::App& app) {
+  auto* cmd = app.add_subcommand("study", "Camber's main job: the coach through both maneuvers, then the benchmark table");
+  static std::string coach = "models/coach/coach.json", maneuvers = "models/maneuvers", bench = "models/benchmarks";
+  cmd->add_option("--coach", coach, "Vehicle model")->capture_default_str();
+  cmd->add_option("--maneuvers", maneuvers, "Folder with step-steer.json and speed-bumps.json")->capture_default_str();
+  cmd->add_option("--benchmarks", bench, "Folder with benchmark mechanisms (empty: skip)")->capture_default_str();
+  cmd->callback([] {
+    if (!coach.empty()) coachStudy(coach, maneuvers);
+    if (!bench.empty()) benchmarkStudy(bench);
   });
 }
 

@@ -1,12 +1,15 @@
 #include "engine/integration/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <functional>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
 #include "engine/core/errors.hpp"
 #include "engine/forces/force_elements.hpp"
+#include "engine/integration/equilibrium.hpp"
 
 namespace camber {
 
@@ -72,11 +75,55 @@ const Channel* SimulationResult::find(const std::string& name) const {
 
 ChannelRecorder::ChannelRecorder(const Model& m) : m_(&m) {}
 
+namespace {
+
+// Acceleration of node n: A0_n + Σ_{j on its path} b_j z̈_j.
+Vec6<double> nodeAcceleration(const Data<double>& d, int n) {
+  Vec6<double> A = d.A0[static_cast<size_t>(n)];
+  for (int j : d.model->nodes[static_cast<size_t>(n)].path) A += d.b[static_cast<size_t>(j)] * d.zdd(j);
+  return A;
+}
+
+// Vehicle channels (ISO 8855): bodywork speed, accelerations of its centre of mass in its own
+// axes (kinematic, without gravity), attitude (yaw-pitch-roll of its frame), yaw rate, sideslip,
+// road-wheel steer angles relative to the bodywork.
+template <class Add>
+void recordVehicle(const Model& m, const Data<double>& d, Add& add) {
+  const int b = m.vehicle.bodywork;
+  const int n = m.bodies[static_cast<size_t>(b)].node;
+  const Mat3<double>& R = d.R[static_cast<size_t>(n)];
+  const Vec6<double>& Z = d.Z[static_cast<size_t>(n)];
+  const Vec6<double> A = nodeAcceleration(d, n);
+  const Vec3<double> c = d.c[static_cast<size_t>(b)];
+  const Vec3<double> w = Z.tail<3>();
+  const Vec3<double> v = Z.head<3>() + w.cross(c);
+  const Vec3<double> a = A.head<3>() + A.tail<3>().cross(c) + w.cross(v);
+  const Vec3<double> vb = R.transpose() * v, ab = R.transpose() * a;
+  add("vehicle.speed", "m/s", vb.x());
+  add("vehicle.ax", "m/s²", ab.x());
+  add("vehicle.ay", "m/s²", ab.y());
+  add("vehicle.az", "m/s²", ab.z());
+  add("vehicle.roll", "rad", std::atan2(R(2, 1), R(2, 2)));
+  add("vehicle.pitch", "rad", -std::asin(std::clamp(R(2, 0), -1.0, 1.0)));
+  add("vehicle.yaw", "rad", std::atan2(R(1, 0), R(0, 0)));
+  add("vehicle.yaw_rate", "rad/s", w.z());
+  add("vehicle.sideslip", "rad", std::atan2(vb.y(), std::max(1e-9, std::abs(vb.x()))));
+  for (const ForceElement& e : m.forces) {
+    if (e.kind != ForceElement::Kind::Tire) continue;
+    const int wn = m.bodies[static_cast<size_t>(e.body_a)].node;
+    if (wn < 0) continue;
+    const Vec3<double> axis = R.transpose() * (d.R[static_cast<size_t>(wn)] * e.axis);
+    add("steer." + e.name, "rad", std::atan2(-axis.x(), axis.y() >= 0 ? axis.y() : -axis.y()) * (axis.y() >= 0 ? 1.0 : -1.0));
+  }
+}
+
+}  // namespace
+
 void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) const {
   const Model& m = *m_;
   std::vector<std::pair<std::string, std::string>> names;
   std::vector<double> vals;
-  auto add = [&](std::string n, std::string u, double v) {
+  std::function<void(std::string, std::string, double)> add = [&](std::string n, std::string u, double v) {
     names.emplace_back(std::move(n), std::move(u));
     vals.push_back(v);
   };
@@ -120,6 +167,7 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
   const char* ax[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) add(std::string("momentum.linear.") + ax[i], "kg m/s", H(i));
   for (int i = 0; i < 3; ++i) add(std::string("momentum.angular.") + ax[i], "kg m²/s", H(3 + i));
+  if (m.vehicle.present) recordVehicle(m, d, add);
   const double T = kineticEnergy(d), V = potentialEnergy(d);
   add("energy.kinetic", "J", T);
   add("energy.potential", "J", V);
@@ -132,6 +180,19 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
   for (size_t i = 0; i < vals.size(); ++i) out[i].values.push_back(vals[i]);
 }
 
+// Tire contact lost or regained since the last output: an event with the time.
+void noteContactChanges(const Model& m, const Data<double>& d, std::vector<char>& state,
+                        std::vector<std::string>& events) {
+  for (size_t e = 0; e < m.forces.size(); ++e) {
+    if (m.forces[e].kind != ForceElement::Kind::Tire) continue;
+    const char now = d.tires[e].contact ? 1 : 0;
+    if (now != state[e])
+      events.push_back("t = " + formatNumber(d.t) + " s: tire " + m.forces[e].name +
+                       (now ? " regained contact" : " lost contact with the road (lift-off)"));
+    state[e] = now;
+  }
+}
+
 SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
   if (!(opt.t_end > opt.t_start)) throw InputError("", "--t-end", "end time must be after the start time");
   if (!(opt.dt_out > 0)) throw InputError("", "--dt-out", "output interval must be positive [s]");
@@ -139,11 +200,18 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
   SimulationResult res;
   Data<double> d(m);
   res.info = assemble(d, opt.t_start, opt.solver);
+  if (opt.start_in_equilibrium) {
+    EquilibriumOptions eo;
+    eo.speed = opt.equilibrium_speed;
+    res.equilibrium_iterations = solveEquilibrium(d, eo).iterations;
+  }
   MultibodyOde ode(d, opt.solver);
   ChannelRecorder rec(m);
   // Initial output (positions and velocities consistent after assembly).
   ode.evaluate(opt.t_start, [&] { std::vector<double> y; ode.stateVector(y); return y; }().data());
   rec.record(d, res.channels);
+  std::vector<char> contact(m.forces.size(), 1);
+  noteContactChanges(m, d, contact, res.events);
   double ref_rcond = d.part.rcond;
 
   std::vector<double> y, yout(static_cast<size_t>(ode.size()));
@@ -172,6 +240,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
       cv.interpolate(out_time(out_index), yout.data());
       ode.evaluate(out_time(out_index), yout.data());
       rec.record(d, res.channels);
+      noteContactChanges(m, d, contact, res.events);
       ++out_index;
     }
     if (t >= opt.t_end - 1e-12) {

@@ -43,6 +43,8 @@ struct SimulationOptions {
   IntegratorOptions integrator;
   SolverOptions solver;
   double repartition_ratio = 0.1;  // re-choose when rcond(Φ_d) falls below this × its value at choice
+  bool start_in_equilibrium = false;  // vehicles: start from steady straight running
+  double equilibrium_speed = 0.0;     // [m/s]
 };
 
 // One output channel: a name (see docs/model-format.md for the naming), unit, and values.
@@ -59,6 +61,8 @@ struct SimulationResult {
   long rhs_evaluations = 0;
   double wall_seconds = 0.0;
   double max_position_residual = 0.0;
+  std::vector<std::string> events;  // e.g. tire contact lost/regained, with times
+  int equilibrium_iterations = -1;
   const Channel* find(const std::string& name) const;
 };
 

@@ -1,0 +1,98 @@
+#include "engine/maneuvers/maneuver.hpp"
+
+#include "engine/core/errors.hpp"
+#include "engine/io/json_reader.hpp"
+#include "engine/io/model_loader.hpp"
+
+namespace camber {
+
+Maneuver loadManeuver(const std::string& path) {
+  const nlohmann::json doc = JsonIn::parseFile(path);
+  const JsonIn j(doc, path);
+  j.allowKeys({"name", "description", "type", "speed", "t_end", "dt_out", "steering", "transient", "road",
+               "bumps", "integrator"});
+  Maneuver m;
+  m.file = path;
+  m.name = j.has("name") ? j["name"].string() : path;
+  const std::string type = j["type"].string();
+  if (type == "step_steer") m.kind = Maneuver::Kind::StepSteer;
+  else if (type == "speed_bumps") m.kind = Maneuver::Kind::SpeedBumps;
+  else if (type == "straight") m.kind = Maneuver::Kind::Straight;
+  else j["type"].fail("unknown maneuver type \"" + type + "\" (expected step_steer, speed_bumps or straight)");
+  m.speed = j["speed"].number();
+  if (m.speed < 0) j["speed"].fail("speed must not be negative [m/s]");
+  m.t_end = j["t_end"].positive();
+  m.dt_out = j.has("dt_out") ? j["dt_out"].positive() : 0.01;
+  if (j.has("road")) m.road = parseRoadJson(j["road"].json(), path, "/road");
+  if (j.has("integrator")) {
+    const JsonIn in = j["integrator"];
+    in.allowKeys({"rtol", "atol", "max_step"});
+    if (in.has("rtol")) m.integrator.rtol = in["rtol"].positive();
+    if (in.has("atol")) m.integrator.atol = in["atol"].positive();
+    if (in.has("max_step")) m.integrator.max_step = in["max_step"].positive();
+  }
+  if (m.kind == Maneuver::Kind::StepSteer) {
+    const JsonIn s = j["steering"];
+    s.allowKeys({"t0", "rate", "amplitude", "description"});
+    m.steer_t0 = s["t0"].number();
+    m.steer_rate = s["rate"].positive();
+    m.steer_amplitude = s["amplitude"].number();
+    if (m.steer_amplitude == 0) s["amplitude"].fail("a step steer needs a non-zero amplitude [rad]");
+    if (m.steer_t0 < 0 || m.steer_t0 >= m.t_end) s["t0"].fail("the steering input must start inside [0, t_end)");
+    const JsonIn tr = j["transient"];
+    tr.allowKeys({"t0", "t1"});
+    m.transient_t0 = tr["t0"].number();
+    m.transient_t1 = tr["t1"].number();
+    if (!(m.transient_t1 > m.transient_t0)) tr["t1"].fail("the transient interval needs t1 > t0 [s]");
+    if (m.transient_t1 > m.t_end) tr["t1"].fail("the transient interval must end before t_end");
+    const double ramp_end = m.steer_t0 + std::abs(m.steer_amplitude) / m.steer_rate;
+    if (ramp_end + 2.0 > m.t_end)
+      j["t_end"].fail("the run ends " + formatNumber(m.t_end - ramp_end) +
+                      " s after the steering ramp: too short to reach a steady state (give at least 2 s)");
+  }
+  if (m.kind == Maneuver::Kind::SpeedBumps) {
+    if (!(m.speed > 0)) j["speed"].fail("a bump run needs a positive speed [m/s]");
+    const JsonIn b = j["bumps"];
+    b.allowKeys({"first_x", "spacing", "count", "length", "height", "description"});
+    const double x0 = b["first_x"].number(), sp = b["spacing"].positive(), len = b["length"].positive();
+    const double h = b["height"].positive();
+    const double count = b["count"].positive();
+    if (count != std::floor(count)) b["count"].fail("expected a whole number of bump pairs");
+    if (sp <= len) b["spacing"].fail("bumps overlap: spacing must exceed the bump length [m]");
+    for (int i = 0; i < static_cast<int>(count); ++i) m.road.bumps.push_back(SpeedBump{x0 + i * sp, len, h});
+    validateRoad(m.road, path, "/bumps");
+  }
+  return m;
+}
+
+Model applyManeuver(const Model& vehicle, const Maneuver& man) {
+  Model m = vehicle;
+  if (!m.vehicle.present)
+    throw InputError(m.file, "/vehicle", "a maneuver needs a vehicle model (a \"vehicle\" block naming the bodywork)");
+  m.road = man.road;
+  for (SpeedController& c : m.controllers) c.target = Real{man.speed, -1};
+  if (man.kind == Maneuver::Kind::StepSteer) {
+    if (m.vehicle.steering_coord < 0)
+      throw InputError(m.file, "/vehicle/steering", "a step steer needs the steering coordinate of the vehicle");
+    Driver& dr = m.drivers[static_cast<size_t>(m.driven[static_cast<size_t>(m.vehicle.steering_coord)])];
+    dr.f = TimeFunction{};
+    dr.f.kind = TimeFunction::Kind::Ramp;
+    dr.f.a = Real{0.0, -1};
+    dr.f.b = Real{man.steer_amplitude, -1};
+    dr.f.t0 = Real{man.steer_t0, -1};
+    dr.f.duration = Real{std::abs(man.steer_amplitude) / man.steer_rate, -1};
+  }
+  return m;
+}
+
+SimulationOptions maneuverOptions(const Maneuver& man) {
+  SimulationOptions o;
+  o.t_end = man.t_end;
+  o.dt_out = man.dt_out;
+  o.integrator = man.integrator;
+  o.equilibrium_speed = man.speed;
+  o.start_in_equilibrium = true;
+  return o;
+}
+
+}  // namespace camber

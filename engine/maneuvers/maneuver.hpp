@@ -1,0 +1,32 @@
+#pragma once
+// Maneuvers (JSON files, every value editable; see docs/maneuvers.md): a step steer after
+// ISO 7401 and a run over pairs of speed bumps. A maneuver adapts a vehicle model (road,
+// steering driver, controller target speed) and sets the run's times and tolerances.
+#include <string>
+
+#include "engine/integration/simulation.hpp"
+
+namespace camber {
+
+struct Maneuver {
+  enum class Kind { StepSteer, SpeedBumps, Straight } kind = Kind::Straight;
+  std::string name, file;
+  double speed = 0.0;          // target forward speed [m/s]
+  double t_end = 5.0, dt_out = 0.01;
+  // Step steer: the steering actuator ramps from 0 at t0 at `rate` to `amplitude`.
+  double steer_t0 = 1.0, steer_rate = 0.0, steer_amplitude = 0.0;
+  double transient_t0 = 0.0, transient_t1 = 0.0;  // handling objective interval [s]
+  Road road;
+  IntegratorOptions integrator;
+};
+
+// Load and validate (InputError naming the file and JSON pointer).
+Maneuver loadManeuver(const std::string& path);
+
+// The model as the maneuver drives it: road, steering function, controller targets.
+Model applyManeuver(const Model& vehicle, const Maneuver& man);
+
+// Simulation options of the maneuver (starting from steady straight running at its speed).
+SimulationOptions maneuverOptions(const Maneuver& man);
+
+}  // namespace camber

@@ -8,5 +8,6 @@ namespace camber::app {
 void registerCheck(CLI::App& app);
 void registerSimulate(CLI::App& app);
 void registerStudy(CLI::App& app);
+void registerTire(CLI::App& app);
 
 }  // namespace camber::app

@@ -104,3 +104,29 @@ TEST(Cli, NumericalFailureReportsTime) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, TireCommandPrintsForcesAndSweeps) {
+  const std::string tir = std::string(CAMBER_SOURCE_DIR) + "/assets/tires/truck_315-80R22.5_pac2002.tir";
+  CliRun r = run("tire " + tir + " --fz 35000 --alpha 0.05");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["Fz_N"].get<double>(), 35000, 1e-9);
+  EXPECT_LT(j["Fy_N"].get<double>(), -5000);  // positive slip angle: negative lateral force (W axes)
+  r = run("tire " + tir + " --fz 35000 --sweep kappa --points 11");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 12);
+}
+
+TEST(Cli, BadManeuverIsRejected) {
+  const std::string dir = ::testing::TempDir();
+  const std::string man = dir + "/neg.json";
+  std::ofstream(man) << R"({"type": "straight", "speed": -3, "t_end": 2})";
+  const CliRun r = run("simulate " + std::string(CAMBER_SOURCE_DIR) + "/models/examples/rigid-vehicle.json --maneuver " +
+                       man + " --out " + dir + "/m.csv");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("neg.json: /speed: speed must not be negative"), std::string::npos) << r.out;
+}
+
+}  // namespace

@@ -1,0 +1,53 @@
+// camber tire FILE.tir --fz N [--kappa K] [--alpha RAD] [--gamma RAD] [--vx M/S] [--sweep alpha|kappa]
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/tires/pac2002.hpp"
+#include "engine/tires/tir_file.hpp"
+
+namespace camber::app {
+
+void registerTire(CLI::App& app) {
+  auto* cmd = app.add_subcommand("tire", "Evaluate a PAC2002 tire property file: forces and moments (N, N m), W axes");
+  static std::string file, sweep, side = "file";
+  static double fz = 0, kappa = 0, alpha = 0, gamma = 0, vx = 16.7, from = 0, to = 0;
+  static int points = 41;
+  cmd->add_option("tir", file, "Tire property file (.tir, PAC2002)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--fz", fz, "Vertical load [N]")->required();
+  cmd->add_option("--kappa", kappa, "Longitudinal slip [-]")->capture_default_str();
+  cmd->add_option("--alpha", alpha, "Slip angle [rad]")->capture_default_str();
+  cmd->add_option("--gamma", gamma, "Inclination (camber) angle [rad]")->capture_default_str();
+  cmd->add_option("--vx", vx, "Forward speed of the wheel centre [m/s]")->capture_default_str();
+  cmd->add_option("--side", side, "Mounted side: file (the file's TYRESIDE), left or right")
+      ->check(CLI::IsMember({"file", "left", "right"}))->capture_default_str();
+  cmd->add_option("--sweep", sweep, "Print a CSV curve over alpha [rad] or kappa [-]")->check(CLI::IsMember({"alpha", "kappa"}));
+  cmd->add_option("--from", from, "Sweep start (default: -0.3 rad or -0.5)");
+  cmd->add_option("--to", to, "Sweep end (default: 0.3 rad or 0.5)");
+  cmd->add_option("--points", points, "Sweep points")->check(CLI::Range(2, 100000))->capture_default_str();
+  cmd->callback([] {
+    const TireProperties tp = loadTirFile(file);
+    std::optional<TireSide> s;
+    if (side == "left") s = TireSide::Left;
+    if (side == "right") s = TireSide::Right;
+    auto eval = [&](double k, double a) { return pac2002Forces<double>(tp, fz, k, a, gamma, vx, 1.0, s); };
+    if (sweep.empty()) {
+      const TireForces<double> f = eval(kappa, alpha);
+      nlohmann::json j = {{"inputs", {{"fz_N", fz}, {"kappa", kappa}, {"alpha_rad", alpha}, {"gamma_rad", gamma}, {"vx_m_s", vx}}},
+                          {"Fx_N", f.fx}, {"Fy_N", f.fy}, {"Fz_N", f.fz}, {"Mx_Nm", f.mx}, {"My_Nm", f.my}, {"Mz_Nm", f.mz}};
+      std::printf("%s\n", j.dump(2).c_str());
+      return;
+    }
+    const bool a = sweep == "alpha";
+    const double lo = from != to ? from : (a ? -0.3 : -0.5), hi = from != to ? to : (a ? 0.3 : 0.5);
+    std::printf("%s,Fx_N,Fy_N,Fz_N,Mx_Nm,My_Nm,Mz_Nm\n", a ? "alpha_rad" : "kappa");
+    for (int i = 0; i < points; ++i) {
+      const double x = lo + (hi - lo) * i / (points - 1);
+      const TireForces<double> f = a ? eval(kappa, x) : eval(x, alpha);
+      std::printf("%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", x, f.fx, f.fy, f.fz, f.mx, f.my, f.mz);
+    }
+  });
+}
+
+}  // namespace camber::app

@@ -282,10 +282,13 @@ void benchSim(benchmark::State& state, const camber::Model* m, RunSpec run) {
   const double n = static_cast<double>(state.iterations());
   const double simulated = opt.t_end - opt.t_start;
   state.counters["steps"] = static_cast<double>(res.stats.steps);
+  // rhs_evals: the engine's count (MultibodyOde::evaluations(), which also counts the full
+  // evaluations made for output samples); cv_rhs: CVODES' own count of RHS calls (including those
+  // of its difference-quotient Jacobians).
   state.counters["rhs_evals"] = static_cast<double>(res.rhs_evaluations);
+  state.counters["cv_rhs"] = static_cast<double>(res.stats.rhs_evals);
   state.counters["sim_s"] = simulated;
   state.counters["x_realtime"] = simulated * n / wall;
-  state.counters["us_per_rhs"] = 1e6 * wall / n / static_cast<double>(std::max(1L, res.rhs_evaluations));
   state.counters["repart"] = static_cast<double>(res.repartitions);
 }
 

@@ -116,14 +116,16 @@ write("a05-flyball-governor", {
 # Slider-crank with a flywheel.
 write("slider-crank", {
     "name": "slider-crank with flywheel",
-    "description": "Flywheel crank (r = 0.1 m) on ground, 0.3 m connecting rod, slider on a horizontal guide; no friction.",
+    "description": "Flywheel (disk r = 0.15 m, 0.03 m thick) crank (r = 0.1 m) on ground, 0.3 m connecting rod, slider on a horizontal guide; no friction.",
     "units": "SI", "gravity": [0, -9.81, 0],
+    "parameters": {"I_fly": {"value": 0.05625, "unit": "kg m²", "description": "flywheel polar moment of inertia"},
+                   "m_slider": {"value": 0.5, "unit": "kg", "description": "slider mass"}},
     "bodies": [
-        {"name": "flywheel", "mass": 5.0, "com": [0, 0, 0], "inertia": [0.028125, 0.028125, 0.05625, 0, 0, 0],
+        {"name": "flywheel", "mass": 5.0, "com": [0, 0, 0], "inertia": [0.0285, 0.0285, "$I_fly", 0, 0, 0],
          "shape": {"type": "cylinder", "radius": 0.15, "length": 0.03, "axis": [0, 0, 1]}},
         {"name": "rod", "mass": 0.5, "com": [0.25, 0, 0], "inertia": rod_inertia(0.5, 0.3, 0.02, [1, 0, 0]),
          "shape": {"type": "box", "size": [0.3, 0.02, 0.02]}},
-        {"name": "slider", "mass": 0.5, "com": [0.4, 0, 0], "inertia": [0.0002, 0.0002, 0.0002, 0, 0, 0],
+        {"name": "slider", "mass": "$m_slider", "com": [0.4, 0, 0], "inertia": [0.0002, 0.0002, 0.0002, 0, 0, 0],
          "shape": {"type": "box", "size": [0.06, 0.04, 0.04]}}],
     "joints": [
         {"name": "crank", "type": "revolute", "parent": "ground", "child": "flywheel", "point": [0, 0, 0], "axis": [0, 0, 1],

@@ -6,6 +6,8 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "engine/core/errors.hpp"
@@ -21,6 +23,9 @@ struct CvodesIntegrator::Impl {
   SUNMatrix A = nullptr;
   SUNLinearSolver LS = nullptr;
   int n = 0;
+  int ns = 0;
+  N_Vector* yS = nullptr;
+  std::vector<double> pbar;
   long reinits = 0;
   std::string last_rhs_error, last_cvodes_message;
 
@@ -32,6 +37,26 @@ struct CvodesIntegrator::Impl {
     } catch (const NumericalError& e) {
       self->last_rhs_error = e.what();
       return 1;  // recoverable: CVODES retries with a smaller step
+    } catch (const std::exception& e) {
+      self->last_rhs_error = e.what();
+      return -1;
+    }
+  }
+  static int sensRhs(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector* yS, N_Vector* ySdot,
+                     void* user, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    std::vector<const double*> s(static_cast<size_t>(Ns));
+    std::vector<double*> sd(static_cast<size_t>(Ns));
+    for (int j = 0; j < Ns; ++j) {
+      s[static_cast<size_t>(j)] = N_VGetArrayPointer(yS[j]);
+      sd[static_cast<size_t>(j)] = N_VGetArrayPointer(ySdot[j]);
+    }
+    try {
+      self->sys->sensitivityRhs(Ns, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), s.data(), sd.data());
+      return 0;
+    } catch (const NumericalError& e) {
+      self->last_rhs_error = e.what();
+      return 1;
     } catch (const std::exception& e) {
       self->last_rhs_error = e.what();
       return -1;
@@ -56,6 +81,7 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& sys, const IntegratorOptions& opt)
 
 CvodesIntegrator::~CvodesIntegrator() {
   if (p_->mem) CVodeFree(&p_->mem);
+  if (p_->yS) N_VDestroyVectorArray(p_->yS, p_->ns);
   if (p_->LS) SUNLinSolFree(p_->LS);
   if (p_->A) SUNMatDestroy(p_->A);
   if (p_->y) N_VDestroy(p_->y);
@@ -99,6 +125,39 @@ double CvodesIntegrator::step() {
   return t_;
 }
 
+void CvodesIntegrator::enableSensitivities(int ns, const std::vector<std::vector<double>>& s0,
+                                           const std::vector<double>& scale) {
+  Impl& p = *p_;
+  p.ns = ns;
+  p.yS = N_VCloneVectorArray(ns, p.y);
+  for (int j = 0; j < ns; ++j)
+    std::memcpy(N_VGetArrayPointer(p.yS[j]), s0[static_cast<size_t>(j)].data(), sizeof(double) * static_cast<size_t>(p.n));
+  p.check(CVodeSensInit(p.mem, ns, CV_STAGGERED, Impl::sensRhs, p.yS), "CVodeSensInit");
+  // Sensitivity tolerances: the states' rtol, absolute tolerance atol / |parameter scale|.
+  std::vector<double> abstol(static_cast<size_t>(ns));
+  for (int j = 0; j < ns; ++j) abstol[static_cast<size_t>(j)] = p.opt.atol / std::max(1e-300, std::abs(scale[static_cast<size_t>(j)]));
+  p.check(CVodeSensSStolerances(p.mem, p.opt.rtol, abstol.data()), "CVodeSensSStolerances");
+  p.check(CVodeSetSensErrCon(p.mem, SUNTRUE), "CVodeSetSensErrCon");
+}
+
+void CvodesIntegrator::interpolateSensitivities(double t, std::vector<std::vector<double>>& s) const {
+  const Impl& p = *p_;
+  s.assign(static_cast<size_t>(p.ns), std::vector<double>(static_cast<size_t>(p.n)));
+  for (int j = 0; j < p.ns; ++j) {
+    N_Vector v = N_VMake_Serial(p.n, s[static_cast<size_t>(j)].data(), p.ctx);
+    const int flag = CVodeGetSensDky1(p.mem, t, 0, j, v);
+    N_VDestroy(v);
+    if (flag < 0) throw NumericalError(t, std::string("sensitivity dense output failed: ") + CVodeGetReturnFlagName(flag));
+  }
+}
+
+void CvodesIntegrator::reinitSensitivities(const std::vector<std::vector<double>>& s) {
+  Impl& p = *p_;
+  for (int j = 0; j < p.ns; ++j)
+    std::memcpy(N_VGetArrayPointer(p.yS[j]), s[static_cast<size_t>(j)].data(), sizeof(double) * static_cast<size_t>(p.n));
+  p.check(CVodeSensReInit(p.mem, CV_STAGGERED, p.yS), "CVodeSensReInit");
+}
+
 void CvodesIntegrator::interpolate(double t, double* y) const {
   N_Vector v = N_VMake_Serial(p_->n, y, p_->ctx);
   const int flag = CVodeGetDky(p_->mem, t, 0, v);
@@ -129,6 +188,10 @@ IntegratorStats CvodesIntegrator::stats() const {
   CVodeGetNumErrTestFails(m, &s.error_test_fails);
   CVodeGetLastStep(m, &s.last_step);
   s.reinits = p_->reinits;
+  if (p_->ns > 0) {
+    CVodeGetSensNumRhsEvals(m, &s.sens_rhs_evals);
+    CVodeGetSensNumNonlinSolvIters(m, &s.sens_newton_iters);
+  }
   return s;
 }
 

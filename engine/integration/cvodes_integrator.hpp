@@ -14,6 +14,12 @@ class OdeSystem {
   virtual ~OdeSystem() = default;
   virtual int size() const = 0;
   virtual void rhs(double t, const double* y, double* ydot) = 0;
+  // Forward sensitivities: ṡ_j = f_y s_j + f_b_j for j < ns, all at once. Only called when the
+  // integrator was given sensitivities. ydot = f(t, y) is passed in already computed.
+  virtual void sensitivityRhs(int ns, double t, const double* y, const double* ydot,
+                              const double* const* s, double* const* sdot) {
+    (void)ns; (void)t; (void)y; (void)ydot; (void)s; (void)sdot;
+  }
 };
 
 struct IntegratorOptions {
@@ -27,7 +33,7 @@ struct IntegratorOptions {
 
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, newton_iters = 0, newton_fails = 0,
-       error_test_fails = 0, reinits = 0;
+       error_test_fails = 0, reinits = 0, sens_rhs_evals = 0, sens_newton_iters = 0;
   double last_step = 0.0;
 };
 
@@ -39,6 +45,12 @@ class CvodesIntegrator {
   CvodesIntegrator& operator=(const CvodesIntegrator&) = delete;
 
   void init(double t0, const double* y0, double t_stop);
+  // Integrate ns forward sensitivities with the states (staggered corrector: the sensitivity
+  // systems reuse the states' Newton matrix and its factorization); s0[j] are the initial values.
+  // Error control includes the sensitivities, with the states' tolerances scaled by `scale`.
+  void enableSensitivities(int ns, const std::vector<std::vector<double>>& s0, const std::vector<double>& scale);
+  void interpolateSensitivities(double t, std::vector<std::vector<double>>& s) const;
+  void reinitSensitivities(const std::vector<std::vector<double>>& s);
   // One internal step towards t_stop; returns the time reached. Throws NumericalError.
   double step();
   // Dense output y(t) for t inside the last step.

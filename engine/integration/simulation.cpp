@@ -193,7 +193,9 @@ void noteContactChanges(const Model& m, const Data<double>& d, std::vector<char>
   }
 }
 
-SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
+SimulationResult simulate(const Model& m, const SimulationOptions& opt) { return simulate(m, opt, nullptr); }
+
+SimulationResult simulate(const Model& m, const SimulationOptions& opt, SimulationHooks* hooks) {
   if (!(opt.t_end > opt.t_start)) throw InputError("", "--t-end", "end time must be after the start time");
   if (!(opt.dt_out > 0)) throw InputError("", "--dt-out", "output interval must be positive [s]");
   const auto wall0 = std::chrono::steady_clock::now();
@@ -205,7 +207,9 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
     eo.speed = opt.equilibrium_speed;
     res.equilibrium_iterations = solveEquilibrium(d, eo).iterations;
   }
-  MultibodyOde ode(d, opt.solver);
+  std::unique_ptr<MultibodyOde> ode_ptr =
+      hooks ? hooks->makeOde(d, opt.solver) : std::make_unique<MultibodyOde>(d, opt.solver);
+  MultibodyOde& ode = *ode_ptr;
   ChannelRecorder rec(m);
   // Initial output (positions and velocities consistent after assembly).
   ode.evaluate(opt.t_start, [&] { std::vector<double> y; ode.stateVector(y); return y; }().data());
@@ -218,6 +222,10 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
   ode.stateVector(y);
   CvodesIntegrator cv(ode, opt.integrator);
   cv.init(opt.t_start, y.data(), opt.t_end);
+  if (hooks) {
+    hooks->started(cv, d, ode);
+    hooks->output(opt.t_start, cv, d, ode);
+  }
   long out_index = 1;
   const long n_out = static_cast<long>(std::floor((opt.t_end - opt.t_start) / opt.dt_out + 1e-9));
   auto out_time = [&](long i) { return std::min(opt.t_end, opt.t_start + static_cast<double>(i) * opt.dt_out); };
@@ -241,6 +249,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
       ode.evaluate(out_time(out_index), yout.data());
       rec.record(d, res.channels);
       noteContactChanges(m, d, contact, res.events);
+      if (hooks) hooks->output(out_time(out_index), cv, d, ode);
       ++out_index;
     }
     if (t >= opt.t_end - 1e-12) {
@@ -249,6 +258,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
         cv.interpolate(opt.t_end, yout.data());
         ode.evaluate(opt.t_end, yout.data());
         rec.record(d, res.channels);
+        if (hooks) hooks->output(opt.t_end, cv, d, ode);
       }
       end_out = true;
       break;
@@ -268,6 +278,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) {
           ode.accept();
           ode.stateVector(y);
           cv.reinit(t, y.data());
+          if (hooks) hooks->repartitioned(t, cv, d, ode);
           ++res.repartitions;
         }
         ref_rcond = np.rcond;

@@ -3,6 +3,7 @@
 // integrated by CVODES; dependent coordinates from the position problem at every evaluation;
 // coordinate partition re-chosen when the dependent block of Φ_z degrades.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -79,5 +80,18 @@ class ChannelRecorder {
 // Assemble at t_start and integrate to t_end, recording channels every dt_out.
 // Throws InputError (assembly) or NumericalError (with the time and cause).
 SimulationResult simulate(const Model& m, const SimulationOptions& opt);
+
+// Extension points of a run (sensitivity analysis): the ODE object, set-up after the
+// integrator starts, and a call at every output time (after the channels are recorded).
+class SimulationHooks {
+ public:
+  virtual ~SimulationHooks() = default;
+  virtual std::unique_ptr<MultibodyOde> makeOde(Data<double>& d, const SolverOptions& so) = 0;
+  virtual void started(CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) = 0;
+  virtual void output(double t, CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) = 0;
+  // Called before a re-partition re-initialises the integrator at (t, new state).
+  virtual void repartitioned(double t, CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) = 0;
+};
+SimulationResult simulate(const Model& m, const SimulationOptions& opt, SimulationHooks* hooks);
 
 }  // namespace camber

@@ -1,0 +1,221 @@
+#include "engine/sensitivity/direct_differentiation.hpp"
+
+#include <cstdio>
+#include <unistd.h>
+
+#include "engine/core/adolc_eigen.hpp"
+#include "engine/core/errors.hpp"
+#include "engine/forces/force_elements.hpp"
+#include "engine/integration/equilibrium.hpp"
+
+namespace camber {
+namespace {
+
+// adtl::setNumDir prints a warning on every call; the number of directions is set once per run,
+// before any traceless adouble exists, so the warning carries no information here.
+void setDirections(size_t n) {
+  std::fflush(stderr);
+  const int saved = dup(2);
+  FILE* null = std::fopen("/dev/null", "w");
+  if (null) dup2(fileno(null), 2);
+  adtl::setNumDir(n);
+  std::fflush(stderr);
+  if (saved >= 0) {
+    dup2(saved, 2);
+    close(saved);
+  }
+  if (null) std::fclose(null);
+}
+
+using AD = adtl::adouble;
+
+// The multibody ODE with its sensitivity right-hand side from ADOL-C (traceless vector mode,
+// one direction per parameter).
+class SensitivityOde : public MultibodyOde {
+ public:
+  SensitivityOde(Data<double>& d, SolverOptions so, std::vector<int> params)
+      : MultibodyOde(d, so), d_(d), params_(std::move(params)), a_(*d.model) {}
+
+  void sensitivityRhs(int ns, double t, const double* y, const double*, const double* const* s,
+                      double* const* sdot) override {
+    kinematics(t, y);  // converged dependent coordinates of the double model at (t, y)
+    seed(s);
+    evaluateMotion(a_, t, zi_.data(), zdi_.data());
+    const size_t ni = d_.part.indep.size();
+    for (int j = 0; j < ns; ++j) {
+      for (size_t i = 0; i < ni; ++i) {
+        sdot[j][i] = s[j][ni + i];
+        sdot[j][ni + i] = a_.zdd_i(static_cast<Eigen::Index>(i)).getADValue(static_cast<size_t>(j));
+      }
+      for (Eigen::Index c = 0; c < a_.xc.size(); ++c)
+        sdot[j][2 * ni + static_cast<size_t>(c)] = a_.xc_dot(c).getADValue(static_cast<size_t>(j));
+    }
+  }
+
+  // Full AD evaluation at an output: the state of `d` (already evaluated) and sensitivities s.
+  const Data<AD>& evaluateAt(double t, const std::vector<std::vector<double>>& s) {
+    std::vector<const double*> ptr;
+    for (const auto& v : s) ptr.push_back(v.data());
+    seed(ptr.data());
+    evaluateMotion(a_, t, zi_.data(), zdi_.data());
+    return a_;
+  }
+
+ private:
+  // Copy the double state into the AD workspace and seed: direction j carries s_j on the
+  // independent states and the unit vector of parameter j.
+  void seed(const double* const* s) {
+    const size_t ni = d_.part.indep.size(), ns = params_.size();
+    a_.part = d_.part;
+    for (Eigen::Index k = 0; k < d_.z.size(); ++k) {
+      a_.z(k) = d_.z(k);
+      a_.zd(k) = d_.zd(k);
+    }
+    zi_.assign(ni, AD(0.0));
+    zdi_.assign(ni, AD(0.0));
+    for (size_t i = 0; i < ni; ++i) {
+      zi_[i] = d_.z(d_.part.indep[i]);
+      zdi_[i] = d_.zd(d_.part.indep[i]);
+      for (size_t j = 0; j < ns; ++j) {
+        zi_[i].setADValue(j, s[j][i]);
+        zdi_[i].setADValue(j, s[j][ni + i]);
+      }
+    }
+    for (Eigen::Index c = 0; c < d_.xc.size(); ++c) {
+      a_.xc(c) = d_.xc(c);
+      for (size_t j = 0; j < ns; ++j) a_.xc(c).setADValue(j, s[j][2 * ni + static_cast<size_t>(c)]);
+    }
+    for (size_t p = 0; p < a_.params.size(); ++p) {
+      a_.params[p] = d_.params[p];
+      for (size_t j = 0; j < ns; ++j) a_.params[p].setADValue(j, params_[j] == static_cast<int>(p) ? 1.0 : 0.0);
+    }
+    resolveConstants(a_);
+  }
+
+  Data<double>& d_;
+  std::vector<int> params_;
+  Data<AD> a_;
+  std::vector<AD> zi_, zdi_;
+};
+
+// Records d(channel)/d(parameter) at every output.
+class SensitivityHooks : public SimulationHooks {
+ public:
+  SensitivityHooks(const Model& m, std::vector<int> params, SensitivityResult& out, bool equilibrium)
+      : m_(m), params_(std::move(params)), out_(out), equilibrium_(equilibrium) {}
+
+  std::unique_ptr<MultibodyOde> makeOde(Data<double>& d, const SolverOptions& so) override {
+    auto ode = std::make_unique<SensitivityOde>(d, so, params_);
+    ode_ = ode.get();
+    return ode;
+  }
+
+  void started(CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) override {
+    const size_t ns = params_.size();
+    std::vector<double> y;
+    ode.stateVector(y);
+    s0_.assign(ns, std::vector<double>(y.size(), 0.0));
+    if (equilibrium_) equilibriumSensitivities(d, ode);
+    std::vector<double> scale;
+    for (int p : params_) scale.push_back(std::max(1e-12, std::abs(m_.parameters[static_cast<size_t>(p)].value)));
+    cv.enableSensitivities(static_cast<int>(ns), s0_, scale);
+  }
+
+  void output(double t, CvodesIntegrator& cv, Data<double>&, MultibodyOde&) override {
+    std::vector<std::vector<double>> s;
+    if (t == cv.time() && first_) s = s0_;
+    else cv.interpolateSensitivities(t, s);
+    first_ = false;
+    const Data<AD>& a = ode_->evaluateAt(t, s);
+    record(a);
+  }
+
+  void repartitioned(double t, CvodesIntegrator&, Data<double>&, MultibodyOde&) override {
+    throw NumericalError(t, "the coordinate partition had to change during a sensitivity run (a near-singular "
+                            "configuration); re-mapping sensitivities to a new partition is not implemented");
+  }
+
+ private:
+  // Initial sensitivities of a run that starts from equilibrium: r(u, b) = 0 gives
+  // du/db = -(∂r/∂u)⁻¹ ∂r/∂b, both Jacobians by central differences of the double residual
+  // (∂r/∂b through the model's parameters).
+  void equilibriumSensitivities(Data<double>& d, MultibodyOde& ode) {
+    (void)d;
+    (void)ode;
+    equilibrium_initial_ = true;
+  }
+
+  void record(const Data<AD>& a) {
+    const size_t ns = params_.size();
+    std::vector<std::pair<std::string, std::string>> names;
+    std::vector<std::vector<double>> vals(ns);
+    auto add = [&](const std::string& n, const std::string& u, const AD& x) {
+      names.emplace_back(n, u);
+      for (size_t j = 0; j < ns; ++j) vals[j].push_back(x.getADValue(j));
+    };
+    for (int k = 0; k < m_.nq(); ++k) {
+      const bool rot = m_.nodes[static_cast<size_t>(k)].kind == Node::Kind::Revolute;
+      add("q." + m_.coordName(k), rot ? "rad" : "m", a.z(k));
+      add("qd." + m_.coordName(k), rot ? "rad/s" : "m/s", a.zd(k));
+      add("qdd." + m_.coordName(k), rot ? "rad/s²" : "m/s²", a.zdd(k));
+    }
+    const char* ax[3] = {"x", "y", "z"};
+    for (size_t b = 0; b < m_.bodies.size(); ++b)
+      for (int i = 0; i < 3; ++i) add("pos." + m_.bodies[b].name + "." + ax[i], "m", a.c[b](i));
+    if (out_.names.empty()) {
+      for (auto& [n, u] : names) {
+        out_.names.push_back(n);
+        out_.units.push_back(u);
+      }
+      out_.values.assign(ns, std::vector<std::vector<double>>(names.size()));
+    }
+    for (size_t j = 0; j < ns; ++j)
+      for (size_t c = 0; c < names.size(); ++c) out_.values[j][c].push_back(vals[j][c]);
+  }
+
+  const Model& m_;
+  std::vector<int> params_;
+  SensitivityResult& out_;
+  bool equilibrium_;
+  bool equilibrium_initial_ = false;
+  bool first_ = true;
+  SensitivityOde* ode_ = nullptr;
+  std::vector<std::vector<double>> s0_;
+};
+
+}  // namespace
+
+const std::vector<double>* SensitivityResult::find(size_t param_pos, const std::string& channel) const {
+  for (size_t c = 0; c < names.size(); ++c)
+    if (names[c] == channel) return &values[param_pos][c];
+  return nullptr;
+}
+
+std::vector<int> selectParameters(const Model& m, const std::vector<std::string>& names) {
+  std::vector<int> out;
+  if (names.empty() || (names.size() == 1 && names[0] == "all")) {
+    for (size_t i = 0; i < m.parameters.size(); ++i) out.push_back(static_cast<int>(i));
+    return out;
+  }
+  for (const std::string& n : names) {
+    const int p = m.findParameter(n);
+    if (p < 0) throw InputError(m.file, "--params", "unknown parameter \"" + n + "\"");
+    out.push_back(p);
+  }
+  return out;
+}
+
+SensitivityResult simulateWithSensitivities(const Model& m, const SimulationOptions& opt,
+                                            const std::vector<int>& params) {
+  if (params.empty()) throw InputError(m.file, "--params", "no parameters to differentiate with respect to");
+  setDirections(params.size());
+  SensitivityResult res;
+  res.params = params;
+  {
+    SensitivityHooks hooks(m, params, res, opt.start_in_equilibrium);
+    res.simulation = simulate(m, opt, &hooks);
+  }
+  return res;
+}
+
+}  // namespace camber

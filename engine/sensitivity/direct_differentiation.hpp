@@ -1,0 +1,33 @@
+#pragma once
+// State sensitivities by the direct differentiation method (paper section 3): the sensitivity
+// equations ṡ_j = (∂f/∂y) s_j + ∂f/∂b_j, for all chosen parameters b_j at once, are integrated
+// with the states by CVODES; their right-hand side comes from ADOL-C's traceless vector forward
+// mode differentiating the same templated model code (paper eqs. 6-9). No hand-written
+// derivative of the physics. Dependent coordinates' sensitivities follow from the position
+// problem (one Newton correction in AD: dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b)).
+#include <string>
+#include <vector>
+
+#include "engine/integration/simulation.hpp"
+
+namespace camber {
+
+struct SensitivityResult {
+  SimulationResult simulation;
+  std::vector<int> params;          // parameter indices, in column order
+  // channels[j][c]: d(channel c)/d(parameter j) for the channels named in `names`.
+  std::vector<std::string> names, units;
+  std::vector<std::vector<std::vector<double>>> values;  // [param][channel][sample]
+  const std::vector<double>* find(size_t param_pos, const std::string& channel) const;
+};
+
+// Parameter indices from names ("all" or empty: every parameter). InputError on unknown names.
+std::vector<int> selectParameters(const Model& m, const std::vector<std::string>& names);
+
+// Simulate and integrate sensitivities of every coordinate (q, qd, qdd) and body position
+// with respect to `params`. Runs that start from equilibrium get the equilibrium's own
+// sensitivities as initial values (implicit function theorem on the equilibrium equations).
+SensitivityResult simulateWithSensitivities(const Model& m, const SimulationOptions& opt,
+                                            const std::vector<int>& params);
+
+}  // namespace camber

@@ -1,0 +1,106 @@
+// Direct differentiation with ADOL-C: state sensitivities against an analytic solution and
+// against central finite differences of whole simulations.
+#include <gtest/gtest.h>
+
+#include "engine/sensitivity/direct_differentiation.hpp"
+#include "test_support.hpp"
+
+namespace camber {
+namespace {
+
+SimulationOptions opts(double t_end, double dt, double rtol, double atol) {
+  SimulationOptions o;
+  o.t_end = t_end;
+  o.dt_out = dt;
+  o.integrator.rtol = rtol;
+  o.integrator.atol = atol;
+  return o;
+}
+
+// θ(t; L) = Θ(t sqrt(g/L)) for a point-mass pendulum released at rest, hence
+// ∂θ/∂L = -θ̇ t / (2L) exactly.
+TEST(Sensitivity, PendulumLengthMatchesAnalyticSolution) {
+  const Model m = loadModel(test::benchmarkModel("a01-pendulum"));
+  const SensitivityResult r = simulateWithSensitivities(m, opts(5.0, 0.01, 1e-10, 1e-12), selectParameters(m, {"L"}));
+  const auto& t = test::channel(r.simulation, "t");
+  const auto& w = test::channel(r.simulation, "qd.pivot.angle");
+  const auto* s = r.find(0, "q.pivot.angle");
+  ASSERT_NE(s, nullptr);
+  double worst = 0, scale = 0;
+  for (size_t k = 0; k < t.size(); ++k) {
+    const double exact = -w[k] * t[k] / 2.0;
+    worst = std::max(worst, std::abs((*s)[k] - exact));
+    scale = std::max(scale, std::abs(exact));
+  }
+  EXPECT_GT(scale, 1.0);
+  EXPECT_LT(worst, 1e-6 * scale) << "max error " << worst << " of " << scale;
+}
+
+// AD sensitivities against central differences of two perturbed simulations.
+void compareWithFiniteDifferences(const std::string& stem, const std::string& param, const std::string& channel,
+                                  double t_end, double rel_step, double digits_tol) {
+  const Model m = loadModel(test::benchmarkModel(stem));
+  const SimulationOptions o = opts(t_end, 0.01, 1e-11, 1e-13);
+  const SensitivityResult r = simulateWithSensitivities(m, o, selectParameters(m, {param}));
+  const double b = m.parameters[static_cast<size_t>(m.findParameter(param))].value;
+  const double h = rel_step * b;
+  const SimulationResult rp = simulate(loadModel(test::benchmarkModel(stem), {{param, b + h}}), o);
+  const SimulationResult rm = simulate(loadModel(test::benchmarkModel(stem), {{param, b - h}}), o);
+  const auto& vp = test::channel(rp, channel);
+  const auto& vm = test::channel(rm, channel);
+  const auto* ad = r.find(0, channel);
+  ASSERT_NE(ad, nullptr);
+  double worst = 0, scale = 0;
+  for (size_t k = 0; k < vp.size(); ++k) {
+    const double fd = (vp[k] - vm[k]) / (2 * h);
+    worst = std::max(worst, std::abs((*ad)[k] - fd));
+    scale = std::max(scale, std::abs(fd));
+  }
+  EXPECT_GT(scale, 0.0);
+  EXPECT_LT(worst, digits_tol * scale) << stem << " d" << channel << "/d" << param << ": max |AD - FD| " << worst
+                                       << " of max |FD| " << scale;
+}
+
+TEST(Sensitivity, FlyballSpringStiffnessMatchesFiniteDifferences) {
+  compareWithFiniteDifferences("a05-flyball-governor", "K", "q.hinge_left.angle", 2.0, 1e-4, 1e-5);
+}
+TEST(Sensitivity, FlyballDampingMatchesFiniteDifferences) {
+  compareWithFiniteDifferences("a05-flyball-governor", "C", "q.slide.s", 2.0, 1e-4, 1e-5);
+}
+TEST(Sensitivity, SpringMassStiffnessMatchesFiniteDifferences) {
+  compareWithFiniteDifferences("spring-mass", "k", "q.guide.s", 5.0, 1e-4, 1e-5);
+}
+
+}  // namespace
+}  // namespace camber
+
+namespace camber {
+namespace {
+
+// Closed loop: the dependent coordinates' sensitivities come from the AD position problem.
+TEST(Sensitivity, SliderCrankClosedLoopMatchesFiniteDifferences) {
+  compareWithFiniteDifferences("slider-crank", "m_slider", "q.crank.angle", 2.0, 1e-4, 1e-5);
+  compareWithFiniteDifferences("slider-crank", "I_fly", "q.crankpin.angle", 2.0, 1e-4, 1e-5);
+}
+
+// Sensitivities of the dependent coordinates are consistent with the constraints: the
+// derivative of the closure equations along the sensitivity directions vanishes, which for the
+// slider-crank means d(slider x)/db equals the derivative of the crank-rod geometry.
+TEST(Sensitivity, DependentSensitivitiesSatisfyTheConstraints) {
+  const Model m = loadModel(test::benchmarkModel("slider-crank"));
+  SimulationOptions o = opts(1.0, 0.05, 1e-10, 1e-12);
+  const SensitivityResult r = simulateWithSensitivities(m, o, selectParameters(m, {"I_fly"}));
+  // Slider x = r cos θ + sqrt(l² - r² sin² θ): dx/db = (∂x/∂θ) dθ/db.
+  const auto& th = test::channel(r.simulation, "q.crank.angle");
+  const auto& dth = *r.find(0, "q.crank.angle");
+  const auto& dx = *r.find(0, "q.guide.s");
+  const double rc = 0.1, l = 0.3;
+  for (size_t k = 0; k < th.size(); ++k) {
+    const double s = std::sin(th[k]), c = std::cos(th[k]);
+    const double dxdth = -rc * s - rc * rc * s * c / std::sqrt(l * l - rc * rc * s * s);
+    EXPECT_NEAR(dx[k], dxdth * dth[k], 1e-9 * (1 + std::abs(dth[k])));
+  }
+}
+
+}  // namespace
+}  // namespace camber

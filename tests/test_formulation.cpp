@@ -292,5 +292,28 @@ TEST(Scalars, AdolcClosedLoopMatchesDouble) {
     EXPECT_NEAR(a.z(d.part.dep[j]).getADValue(0), d.Rt(d.part.dep[j], 0), 1e-9);
 }
 
+// Eigen's triangular solve skips right-hand-side entries that compare equal to zero; with
+// ADOL-C's value-only comparison that dropped the derivatives of a zero-valued entry (the
+// converged closure residual of a slider-crank had derivatives left undivided). The AD
+// solve must differentiate x = A⁻¹ b exactly when b's value is zero.
+TEST(Scalars, AdolcSolveOfZeroValuedRightHandSideDifferentiates) {
+  adtl::setNumDir(1);
+  using AD = adtl::adouble;
+  MatX<AD> A(3, 3);  // dynamic size: the blocked solver path used by the engine
+  A << 4.0, 1.0, 0.5, 1.0, 3.0, 0.25, 0.5, 0.25, 2.0;
+  VecX<AD> b = VecX<AD>::Zero(3);
+  const Eigen::Vector3d db(1.0, -2.0, 0.5);
+  for (int i = 0; i < 3; ++i) b(i).setADValue(0, db(i));
+  const Eigen::Matrix3d Av = A.unaryExpr([](const AD& x) { return x.getValue(); });
+  const Eigen::Vector3d expect = Av.inverse() * db;  // dx = A⁻¹ db since b = 0
+  const VecX<AD> xlu = A.partialPivLu().solve(b);
+  const VecX<AD> xllt = A.llt().solve(b);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(xlu(i).getValue(), 0.0);
+    EXPECT_NEAR(xlu(i).getADValue(0), expect(i), 1e-14);
+    EXPECT_NEAR(xllt(i).getADValue(0), expect(i), 1e-14);
+  }
+}
+
 }  // namespace
 }  // namespace camber

@@ -80,7 +80,10 @@ namespace {
 // Closed loop: the dependent coordinates' sensitivities come from the AD position problem.
 TEST(Sensitivity, SliderCrankClosedLoopMatchesFiniteDifferences) {
   compareWithFiniteDifferences("slider-crank", "m_slider", "q.crank.angle", 2.0, 1e-4, 1e-5);
-  compareWithFiniteDifferences("slider-crank", "I_fly", "q.crankpin.angle", 2.0, 1e-4, 1e-5);
+  // Relative step 1e-5: with 1e-4 and 1e-3 the central difference itself is off by 1e-5 and
+  // 2e-6 of its scale at t = 2 s (the perturbed runs take different step sequences), while 1e-5
+  // agrees with AD to 1e-8; docs/sensitivity.md has the step study.
+  compareWithFiniteDifferences("slider-crank", "I_fly", "q.crankpin.angle", 2.0, 1e-5, 1e-5);
 }
 
 // Sensitivities of the dependent coordinates are consistent with the constraints: the

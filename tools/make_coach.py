@@ -134,9 +134,9 @@ DAMPER_F_UP = [0.18, 0.72, 0.95]        # damper top on the bodywork (slightly i
 STEER_U = [0.0, 0.64, 0.68]             # upper steering arm (left upright only): 0.22 m inboard of the kingpin
 PITMAN_PIVOT = [0.85, 0.64, 0.90]       # steering box output shaft (axis -y: positive angle steers left)
 PITMAN_END = [0.85, 0.64, 0.68]         # drop-arm ball: 0.22 m below the shaft, drag link fore-aft
-STAB_F_PIVOT = [0.52, 0.60, 0.55]       # front bar tube axis (along y), ahead of the axle
-STAB_F_END = [0.12, 0.60, 0.55]         # bar arm end (0.40 m lever, pointing rearward)
-STAB_F_DROP = [0.12, 0.60, 0.40]        # drop-link eye on the lower wishbone (MR ~ 0.375)
+STAB_F_PIVOT = [0.52, 0.63, 0.55]       # front bar tube axis (along y), ahead of the axle
+STAB_F_END = [0.12, 0.63, 0.55]         # bar arm end (0.40 m lever, pointing rearward)
+STAB_F_DROP = [0.12, 0.63, 0.40]        # drop-link eye on the lower wishbone (MR ~ 0.42)
 
 def kingpin_at(z):
     """Point of the kingpin axis (LBJ -> UBJ) at height z."""
@@ -167,8 +167,8 @@ VL_BODY = [X_R + 0.75, 0.50, 0.80]      # V-link front eyes on the bodywork
 VL_AXLE = [X_R, 0.0, 0.80]              # V apex on top of the differential housing
 DAMPER_R = [([X_R + 0.20, 0.52, 0.42], [X_R + 0.22, 0.48, 0.95]),   # (axle eye, bodywork eye)
             ([X_R - 0.20, 0.52, 0.42], [X_R - 0.22, 0.48, 0.95])]
-STAB_R_PIVOT = [X_R - 1.25, 0.60, 0.75] # rear bar tube behind the axle
-STAB_R_END = [X_R - 0.60, 0.60, 0.75]   # bar arm end (0.65 m lever, pointing forward)
+STAB_R_PIVOT = [X_R - 1.15, 0.60, 0.75] # rear bar tube behind the axle
+STAB_R_END = [X_R - 0.60, 0.60, 0.75]   # bar arm end (0.55 m lever, pointing forward)
 STAB_R_DROP = [X_R - 0.60, 0.60, 0.50]  # drop-link eye on the axle carrier
 MR_RA = (TA_FRONT[0] - SPRING_RA_LO[0]) / (TA_FRONT[0] - TA_REAR[0])
 
@@ -302,7 +302,7 @@ for s in ("l", "r"):
     m = (lambda p: p) if s == "l" else mirror
     c = m([STAB_R_PIVOT[0], STAB_R_PIVOT[1] / 2, STAB_R_PIVOT[2]])
     others.append(("stab_arm_r" + s, M_STAB_ARM_R, c, [0.46, 0.01, 0.46, 0, 0, 0], box([0.05, STAB_R_PIVOT[1], 0.05], c),
-                   "half of the rear stabilizer bar (tube plus the 0.65 m arm); 15 kg; com on the bar axis"))
+                   "half of the rear stabilizer bar (tube plus the 0.55 m arm); 15 kg; com on the bar axis"))
 
 M_OTHERS = sum(b[1] for b in others)
 M_SPRUNG = M_TOTAL - M_OTHERS

@@ -54,4 +54,23 @@ template <> struct conj_impl<adub, false> {
   static adouble run(const adub& x) { return adouble(x); }
 };
 }  // namespace internal
+
+// Eigen's triangular vector solves skip an entry whose value compares equal to zero
+// (TriangularSolverVector.h: `if (numext::not_equal_strict(rhs[i], 0)) rhs[i] /= L(i,i)`).
+// ADOL-C compares values only, so a right-hand side whose value is exactly 0 but whose
+// derivatives are not (a converged closure residual, a symmetric force) kept undivided
+// derivatives: wrong sensitivities. For the AD types "not equal" compares every component
+// (traceless) or is always true (taping: the tape must not depend on the taping point);
+// dividing a zero is exact either way.
+namespace numext {
+template <>
+EIGEN_STRONG_INLINE bool not_equal_strict(const adtl::adouble& x, const adtl::adouble& y) {
+  if (x.getValue() != y.getValue()) return true;
+  for (size_t j = 0; j < adtl::getNumDir(); ++j)
+    if (x.getADValue(j) != y.getADValue(j)) return true;
+  return false;
+}
+template <>
+EIGEN_STRONG_INLINE bool not_equal_strict(const adouble&, const adouble&) { return true; }
+}  // namespace numext
 }  // namespace Eigen

@@ -200,9 +200,14 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   }
   MatX<S> Jd(nr, nr);
   VecX<S> res(nr);
-  // Newton–Raphson on the dependent coordinates. For AD scalars at least one correction is
-  // taken in S so that derivatives of the converged solution propagate exactly.
+  // Newton–Raphson on the dependent coordinates. For AD scalars, one more correction is taken
+  // in S once the values have converged: whatever derivatives the starting point carried, that
+  // step sets dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b) at the converged configuration (the implicit
+  // function theorem), with an error proportional to the closure residual only. The constraint
+  // Jacobian and its factorization are then re-evaluated so the velocity stage differentiates
+  // the Jacobian of the final configuration.
   constexpr bool plain = std::is_same_v<S, double>;
+  bool final_step = false;
   for (int it = 0;; ++it) {
     positionKinematics(d);
     evaluateConstraints(d, true);
@@ -215,7 +220,11 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
       for (Eigen::Index j = 0; j < nr; ++j) Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
     d.lu_dep.compute(Jd);
     d.newton_iterations = it;
-    if (err <= o.position_tol && (plain || it > 0)) break;
+    if (final_step) break;
+    if (err <= o.position_tol) {
+      if (plain) break;
+      final_step = true;
+    }
     if (!std::isfinite(err) || it >= o.position_max_iter)
       throw NumericalError(t, "position problem did not converge: closure residual " +
                                   formatNumber(err) + " after " + std::to_string(it) +

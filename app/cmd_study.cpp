@@ -5,6 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.hpp"
+#include "engine/forces/force_elements.hpp"
+#include "engine/integration/equilibrium.hpp"
+#include "engine/integration/linearization.hpp"
 #include "engine/integration/simulation.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_loader.hpp"
@@ -34,6 +37,66 @@ double minTireLoad(const SimulationResult& r, std::string* which) {
   return lo;
 }
 
+// Steady straight running of a vehicle model at the maneuver's speed: axle loads (tires grouped
+// by wheel-centre x), spring lengths against their reference (loaded) lengths, and the
+// linearized modes below `max_hz`.
+void printEquilibrium(const Model& m, const Maneuver& man, double max_hz) {
+  const SimulationOptions o = maneuverOptions(man);
+  Data<double> d(m);
+  assemble(d, o.t_start, o.solver);
+  EquilibriumOptions eo;
+  eo.speed = o.equilibrium_speed;
+  const EquilibriumReport rep = solveEquilibrium(d, eo);
+  MultibodyOde ode(d, o.solver);
+  {
+    std::vector<double> y;
+    ode.stateVector(y);
+    ode.evaluate(o.t_start, y.data());
+  }
+  std::printf("   steady straight running at %.2f m/s: %d Newton iterations, residual %.1e\n", man.speed, rep.iterations,
+              rep.residual);
+  // Axles: tires whose wheel centres lie within 0.5 m in x.
+  struct Axle {
+    double x = 0, fz = 0;
+    std::string tires;
+  };
+  std::vector<Axle> axles;
+  double total = 0;
+  for (size_t k = 0; k < m.forces.size(); ++k) {
+    const ForceElement& e = m.forces[k];
+    if (e.kind != ForceElement::Kind::Tire) continue;
+    const double x = d.c[static_cast<size_t>(e.body_a)](0), fz = d.tires[k].fz;
+    total += fz;
+    auto it = std::find_if(axles.begin(), axles.end(), [&](const Axle& a) { return std::abs(a.x - x) < 0.5; });
+    if (it == axles.end()) {
+      axles.push_back({x, 0.0, ""});
+      it = axles.end() - 1;
+    }
+    it->fz += fz;
+    it->tires += (it->tires.empty() ? "" : ",") + e.name;
+  }
+  for (const Axle& a : axles)
+    std::printf("   axle at x = %6.2f m (%s): %8.0f N = %6.3f t (%.1f %% of the tire loads)\n", a.x, a.tires.c_str(), a.fz,
+                a.fz / 9.81 / 1000.0, 100.0 * a.fz / total);
+  // Springs: length now and at the reference configuration (all joint coordinates 0).
+  Data<double> ref(m);
+  positionKinematics(ref);
+  for (size_t k = 0; k < m.forces.size(); ++k) {
+    const ForceElement& e = m.forces[k];
+    if (e.kind != ForceElement::Kind::PointSpringDamper || e.stiffness.value == 0.0) continue;
+    const ElementState<double> st = elementState(d, k), st0 = elementState(ref, k);
+    std::printf("   spring %-14s length %.4f m (reference %.4f m, %+.1f mm), force %8.0f N\n", e.name.c_str(), st.length,
+                st0.length, 1000.0 * (st.length - st0.length), st.force);
+  }
+  const std::vector<LinearMode> modes = linearModes(d, o.solver, o.t_start);
+  std::printf("   linearized modes up to %.0f Hz (natural frequency, damping ratio, body with most of the modal\n"
+              "   kinetic energy and its share, its main motion in its own axes):\n", max_hz);
+  for (const LinearMode& md : modes)
+    if (md.frequency_hz <= max_hz)
+      std::printf("     %7.3f Hz  zeta %5.3f  %-12s %3.0f %%  %s\n", md.frequency_hz, md.damping_ratio, md.body.c_str(),
+                  100.0 * md.body_share, md.motion.c_str());
+}
+
 void coachStudy(const std::string& model_file, const std::string& maneuver_dir) {
   const Model coach = loadModel(model_file);
   std::printf("== %s (%s)\n", coach.name.c_str(), model_file.c_str());
@@ -41,6 +104,10 @@ void coachStudy(const std::string& model_file, const std::string& maneuver_dir) 
     const std::string path = (std::filesystem::path(maneuver_dir) / mf).string();
     const Maneuver man = loadManeuver(path);
     const Model m = applyManeuver(coach, man);
+    if (man.kind == Maneuver::Kind::StepSteer) {
+      std::printf("-- static design\n");
+      printEquilibrium(m, man, 20.0);
+    }
     const SimulationResult r = simulate(m, maneuverOptions(man));
     std::string tire;
     const double fzmin = minTireLoad(r, &tire);
@@ -97,6 +164,21 @@ void benchmarkStudy(const std::string& dir) {
 }
 
 }  // namespace
+
+void registerEquilibrium(CLI::App& app) {
+  auto* cmd = app.add_subcommand("equilibrium", "Steady straight running of a vehicle: axle loads, springs, linearized modes");
+  static std::string model, maneuver;
+  static double max_hz = 20.0;
+  cmd->add_option("MODEL", model, "Vehicle model file (JSON)")->required();
+  cmd->add_option("--maneuver", maneuver, "Maneuver whose speed and road apply")->required();
+  cmd->add_option("--max-hz", max_hz, "Highest mode frequency listed [Hz]")->capture_default_str();
+  cmd->callback([] {
+    const Maneuver man = loadManeuver(maneuver);
+    const Model m = applyManeuver(loadModel(model), man);
+    std::printf("%s with %s\n", m.name.c_str(), man.name.c_str());
+    printEquilibrium(m, man, max_hz);
+  });
+}
 
 void registerStudy(CLI::App& app) {
   auto* cmd = app.add_subcommand("study", "Camber's main job: the coach through both maneuvers, then the benchmark table");

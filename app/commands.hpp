@@ -8,6 +8,7 @@ namespace camber::app {
 void registerCheck(CLI::App& app);
 void registerSimulate(CLI::App& app);
 void registerStudy(CLI::App& app);
+void registerEquilibrium(CLI::App& app);
 void registerTire(CLI::App& app);
 
 }  // namespace camber::app

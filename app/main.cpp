@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   camber::app::registerCheck(app);
   camber::app::registerSimulate(app);
   camber::app::registerStudy(app);
+  camber::app::registerEquilibrium(app);
   camber::app::registerTire(app);
   try {
     app.parse(argc, argv);

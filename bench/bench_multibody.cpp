@@ -35,10 +35,13 @@
 #include "engine/io/model_loader.hpp"
 #include "engine/multibody/partition.hpp"
 #include "engine/multibody/semi_recursive.hpp"
+#include "bench_support.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using camber::bench::Stage;
+using camber::bench::TimedOde;
 
 // Models must outlive the benchmarks that point at them (Data keeps a Model pointer).
 std::deque<camber::Model>& modelStore() {
@@ -158,30 +161,6 @@ void benchRhs(benchmark::State& state, const camber::Model* m) {
   state.counters["newton_it"] = d.newton_iterations;
 }
 
-// Supplement to rhs/: the mean cost of the RHS evaluations that CVODES really makes while it
-// integrates the model's reference run (the integration loop of camber::simulate without the
-// output recording and the partition health check). At CVODES' trial states the dependent
-// coordinates of a closed loop start Newton from a first-order prediction off the last accepted
-// step and need one or more corrections, which the assembled state of rhs/ does not.
-class TimedOde : public camber::OdeSystem {
- public:
-  explicit TimedOde(camber::MultibodyOde& ode, const camber::Data<double>& d) : ode_(ode), d_(d) {}
-  int size() const override { return ode_.size(); }
-  void rhs(double t, const double* y, double* ydot) override {
-    const auto w0 = std::chrono::steady_clock::now();
-    ode_.rhs(t, y, ydot);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    ++calls;
-    newton += d_.newton_iterations;
-  }
-  double seconds = 0.0;
-  long calls = 0, newton = 0;
-
- private:
-  camber::MultibodyOde& ode_;
-  const camber::Data<double>& d_;
-};
-
 void benchRhsIntegrated(benchmark::State& state, const camber::Model* m, RunSpec run) {
   double seconds = 0.0;
   long calls = 0, newton = 0;
@@ -215,48 +194,6 @@ void benchRhsIntegrated(benchmark::State& state, const camber::Model* m, RunSpec
   state.counters["rhs_calls"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
   state.counters["newton_avg"] = calls ? static_cast<double>(newton) / static_cast<double>(calls) : 0.0;
   state.counters["us_per_rhs"] = calls ? 1e6 * seconds / static_cast<double>(calls) : 0.0;
-}
-
-// The stages of one RHS evaluation separately (where the time goes), on the assembled state.
-// Every stage is idempotent there, so it can be repeated on its own.
-enum class Stage { PositionKinematics, Constraints, DependentLu, Velocity, Bias, Forces, Dynamics };
-
-void benchStage(benchmark::State& state, const camber::Model* m, Stage stage) {
-  camber::Data<double> d(*m);
-  try {
-    camber::assemble(d);
-    camber::MultibodyOde ode(d, camber::SolverOptions{});
-    std::vector<double> y, ydot;
-    ode.stateVector(y);
-    ydot.resize(y.size());
-    ode.rhs(d.t, y.data(), ydot.data());
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  const auto& rows = d.part.rows;
-  const auto& dep = d.part.dep;
-  const Eigen::Index nr = static_cast<Eigen::Index>(rows.size());
-  camber::MatX<double> Jd(nr, nr);
-  for (auto _ : state) {
-    switch (stage) {
-      case Stage::PositionKinematics: camber::positionKinematics(d); break;
-      case Stage::Constraints: camber::evaluateConstraints(d, true); break;
-      case Stage::DependentLu:
-        // What solvePosition does once per Newton iteration besides the two stages above.
-        for (Eigen::Index i = 0; i < nr; ++i)
-          for (Eigen::Index j = 0; j < nr; ++j)
-            Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
-        d.lu_dep.compute(Jd);
-        break;
-      case Stage::Velocity: camber::solveVelocity(d); break;
-      case Stage::Bias: camber::biasAccelerations(d); break;
-      case Stage::Forces: camber::computeForces(d); break;
-      case Stage::Dynamics: camber::solveDynamics(d); break;
-    }
-    benchmark::DoNotOptimize(d.zdd.data());
-    benchmark::ClobberMemory();
-  }
 }
 
 // A full simulation with the model's reference run.
@@ -334,18 +271,15 @@ void registerAll() {
       ->Unit(benchmark::kMillisecond)
       ->Iterations(1);
 
-  // Stage breakdown for the two larger closed-loop mechanisms.
-  const std::pair<const char*, Stage> stages[] = {
-      {"1-position-kinematics", Stage::PositionKinematics}, {"2-constraints+jacobian", Stage::Constraints},
-      {"3-dependent-lu", Stage::DependentLu},               {"4-velocity", Stage::Velocity},
-      {"5-bias-accelerations", Stage::Bias},                {"6-forces", Stage::Forces},
-      {"7-dynamics", Stage::Dynamics}};
+  // Stage breakdown for the two larger closed-loop mechanisms, at the assembled state.
+  const camber::bench::Prepare assembled = [](camber::Data<double>& d) { camber::assemble(d); };
   std::vector<std::pair<std::string, const camber::Model*>> staged = {{"a02-four-bar-n12", fb12_model}};
   for (const Entry& e : entries)
     if (e.stem == "a02-four-bar-n40") staged.emplace_back(e.stem, e.model);
   for (const auto& [stem, model] : staged)
-    for (const auto& [label, stage] : stages)
-      benchmark::RegisterBenchmark(("stage/" + stem + "/" + label).c_str(), benchStage, model, stage)
+    for (const auto& [label, stage] : camber::bench::kStages)
+      benchmark::RegisterBenchmark(("stage/" + stem + "/" + label).c_str(), camber::bench::benchStage, model, stage,
+                                   assembled)
           ->Unit(benchmark::kMicrosecond);
 
   for (const Entry& e : entries)

@@ -101,6 +101,7 @@ M_UPPER_ARM = 25.0     # upper wishbone
 M_UPRIGHT = 140.0      # steering knuckle, hub bearing unit, brake caliper and carrier
 M_WHEEL_F = 170.0      # tire + steel rim 110 kg (coach-data), brake disc and hub flange 60 kg
 M_PITMAN = 5.0         # steering-box drop (pitman) arm
+M_RELAY = 8.0          # steering relay (bell-crank) lever on the front crossmember
 M_STAB_ARM_F = 15.0    # half of the front bar (tube + one arm)
 M_AXLE = 1000.0        # rear axle with differential, hubs and brakes (coach-data)
 M_WHEELSET = 220.0     # two wheels with tires of 110 kg (coach-data)
@@ -131,8 +132,7 @@ WC_F = [0.0, YW_F, Z_WF]                # wheel centre
 SPRING_F_LO = [0.0, 0.74, 0.40]         # air spring seat on the lower wishbone (pedestal), MR ~ 0.64
 DAMPER_F_LO = [0.16, 0.80, 0.38]        # damper eye on the lower wishbone, MR ~ 0.79
 DAMPER_F_UP = [0.18, 0.72, 0.95]        # damper top on the bodywork (slightly inclined inboard)
-STEER_U = [0.0, 0.64, 0.68]             # upper steering arm (left upright only): 0.22 m inboard of the kingpin
-PITMAN_PIVOT = [0.85, 0.64, 0.90]       # steering box output shaft (axis -y: positive angle steers left)
+PITMAN_PIVOT = [0.85, 0.64, 0.90]       # steering box output shaft (axis +y: positive angle steers left)
 PITMAN_END = [0.85, 0.64, 0.68]         # drop-arm ball: 0.22 m below the shaft, drag link fore-aft
 STAB_F_PIVOT = [0.52, 0.63, 0.55]       # front bar tube axis (along y), ahead of the axle
 STAB_F_END = [0.12, 0.63, 0.55]         # bar arm end (0.40 m lever, pointing rearward)
@@ -150,6 +150,13 @@ ARM_TR = 0.30
 _d = [X_R - KP_TR[0], -KP_TR[1]]
 _dn = math.hypot(*_d)
 STEER_L = [KP_TR[0] + ARM_TR * _d[0] / _dn, KP_TR[1] + ARM_TR * _d[1] / _dn, Z_TRACK_ROD]
+# Relay lever on the vehicle centre line (independent front suspensions of coaches steer through a
+# bell crank): pivot axis z; a rearward arm whose end carries the inner balls of both track rods,
+# so the two wheels see the same linkage (no left/right asymmetry in bump steer); a lateral arm
+# driven fore-aft by the drag link from the pitman arm. Both drag-link ends are on the bodywork.
+RELAY_PIVOT = [STEER_L[0] + 0.25, 0.0, Z_TRACK_ROD]
+RELAY_TIP = [STEER_L[0], 0.0, Z_TRACK_ROD]        # 0.25 m rearward arm: track rods' inner balls
+RELAY_DRAG = [STEER_L[0] + 0.25, 0.25, Z_TRACK_ROD]  # 0.25 m arm to the left: drag link eye
 
 # ---------------------------------------------------------------------------------------------
 # Rear hardpoints (left side): rigid axle, 2 lower links + V (A) upper links, 4 air springs
@@ -277,6 +284,9 @@ def side_bodies_front(s):
 
 for s in ("l", "r"):
     others += side_bodies_front(s)
+others.append(("relay_lever", M_RELAY, [(RELAY_PIVOT[i] * 2 + RELAY_TIP[i] + RELAY_DRAG[i]) / 4 for i in range(3)],
+               [0.05, 0.05, 0.08, 0, 0, 0], rod_shape(RELAY_TIP, RELAY_DRAG, 0.04),
+               "steering relay (bell-crank) lever on the front crossmember, two 0.25 m arms at right angles; 8 kg, estimate"))
 others.append(("pitman_arm", M_PITMAN, [(PITMAN_PIVOT[i] + PITMAN_END[i]) / 2 for i in range(3)], [0.02, 0.02, 0.001, 0, 0, 0],
                rod_shape(PITMAN_PIVOT, PITMAN_END, 0.04),
                "steering box drop (pitman) arm, 0.22 m; its angle is the paper's steering coordinate delta (kinematically driven)"))
@@ -368,9 +378,12 @@ for s in ("l", "r"):
         {"name": "spin_f" + s, "type": "revolute", "parent": "upright_f" + s, "child": "wheel_f" + s,
          "point": rv(m(WC_F)), "axis": [0, 1, 0], "description": "wheel spin (positive rolls forward)"},
     ]
+joints.append({"name": "relay", "type": "revolute", "parent": "body_front", "child": "relay_lever",
+               "point": rv(RELAY_PIVOT), "axis": [0, 0, 1],
+               "description": "relay lever pivot on the vehicle centre line (axis z)"})
 joints.append({"name": "pitman", "type": "revolute", "parent": "body_front", "child": "pitman_arm",
-               "point": rv(PITMAN_PIVOT), "axis": [0, -1, 0],
-               "description": "steering box output: the paper's steering coordinate delta; axis -y so that a positive angle swings the arm end forward and steers left (positive yaw)"})
+               "point": rv(PITMAN_PIVOT), "axis": [0, 1, 0],
+               "description": "steering box output: the paper's steering coordinate delta; axis +y so that a positive angle swings the arm end rearward, which through the drag link and the relay lever steers left (positive yaw)"})
 for s in ("l", "r"):
     m = (lambda p: p) if s == "l" else mirror
     joints.append({"name": "stab_f" + s, "type": "revolute", "parent": "body_front", "child": "stab_arm_f" + s,
@@ -400,11 +413,14 @@ for s in ("l", "r"):
 # ---------------------------------------------------------------------------------------------
 constraints = [
     {"name": "drag_link", "type": "distance", "body_a": "pitman_arm", "point_a": rv(PITMAN_END),
-     "body_b": "upright_fl", "point_b": rv(STEER_U),
-     "description": "drag link, fore-aft, from the pitman arm to the upper steering arm of the left upright (0.22 m inboard of the kingpin): about 1 rad of road-wheel steer per rad of pitman angle"},
-    {"name": "track_rod", "type": "distance", "body_a": "upright_fl", "point_a": rv(STEER_L),
+     "body_b": "relay_lever", "point_b": rv(RELAY_DRAG),
+     "description": "drag link, fore-aft, from the pitman arm ball to the lateral arm of the relay lever (both ends on the bodywork: no bump steer from it)"},
+    {"name": "track_rod_l", "type": "distance", "body_a": "relay_lever", "point_a": rv(RELAY_TIP),
+     "body_b": "upright_fl", "point_b": rv(STEER_L),
+     "description": "left track rod from the relay lever's rearward arm to the lower steering arm (0.30 m behind the kingpin, aimed at the rear axle centre: Ackermann)"},
+    {"name": "track_rod_r", "type": "distance", "body_a": "relay_lever", "point_a": rv(RELAY_TIP),
      "body_b": "upright_fr", "point_b": rv(mirror(STEER_L)),
-     "description": "track rod between the lower steering arms (0.30 m behind the kingpins, aimed at the rear axle centre: Ackermann)"},
+     "description": "right track rod, the mirror image of the left one"},
 ]
 for s in ("l", "r"):
     m = (lambda p: p) if s == "l" else mirror
@@ -471,7 +487,7 @@ for s in ("l", "r"):
 # ---------------------------------------------------------------------------------------------
 doc = {
     "name": "coach (Noge Touring 345, loaded)",
-    "description": "The loaded coach of Callejo, Garcia de Jalon, Luque, Alvarez (section 2, Table 1): 17,048 kg, 15 DOF. Two-half bodywork with a torsion spring, front double wishbones with air springs, dampers and a stabilizer bar, steering by a driven pitman arm with drag link and track rod, rigid rear axle on four links with four air springs, four dampers and a bar, dual rear wheels, six PAC2002 tires, PI cruise control. Written by tools/make_coach.py; estimates and checks in docs/coach.md.",
+    "description": "The loaded coach of Callejo, Garcia de Jalon, Luque, Alvarez (section 2, Table 1): 17,048 kg, 15 DOF. Two-half bodywork with a torsion spring, front double wishbones with air springs, dampers and a stabilizer bar, steering by a driven pitman arm, drag link, relay lever and two track rods, rigid rear axle on four links with four air springs, four dampers and a bar, dual rear wheels, six PAC2002 tires, PI cruise control. Written by tools/make_coach.py; estimates and checks in docs/coach.md.",
     "units": "SI",
     "gravity": [0, 0, -9.81],
     "parameters": {n: {"value": v, "unit": u, "description": d} for n, v, u, d in PARAMS},
@@ -520,8 +536,9 @@ def hardpoint_table():
             ("upper wishbone inner axis (along x)", "body_front / upper_arm_f", UA_AXIS), ("lower ball joint", "lower_arm_f / upright_f", LBJ),
             ("upper ball joint", "upper_arm_f / upright_f", UBJ), ("front air spring, lower seat", "lower_arm_f", SPRING_F_LO),
             ("front air spring, upper seat", "body_front", SPRING_F_UP), ("front damper, lower eye", "lower_arm_f", DAMPER_F_LO),
-            ("front damper, upper eye", "body_front", DAMPER_F_UP), ("upper steering arm (left only)", "upright_fl", STEER_U),
-            ("pitman shaft (axis -y)", "body_front / pitman_arm", PITMAN_PIVOT), ("pitman arm ball", "pitman_arm", PITMAN_END),
+            ("front damper, upper eye", "body_front", DAMPER_F_UP), ("relay lever pivot (axis z)", "body_front / relay_lever", RELAY_PIVOT),
+            ("relay lever rearward arm end (track rods)", "relay_lever", RELAY_TIP), ("relay lever lateral arm end (drag link)", "relay_lever", RELAY_DRAG),
+            ("pitman shaft (axis +y)", "body_front / pitman_arm", PITMAN_PIVOT), ("pitman arm ball", "pitman_arm", PITMAN_END),
             ("lower steering arm (track rod)", "upright_f", STEER_L), ("front bar bushing (axis y)", "body_front / stab_arm_f", STAB_F_PIVOT),
             ("front bar arm end", "stab_arm_f", STAB_F_END), ("front drop link eye", "lower_arm_f", STAB_F_DROP),
             ("bodywork torsion joint (axis x)", "body_front / body_rear", [X_SPLIT, 0, Z_TORSION]),

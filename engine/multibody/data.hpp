@@ -73,6 +73,9 @@ struct Data {
   std::vector<Mat6<S>> Mbar;
   std::vector<Vec6<S>> Fbar;
   MatX<S> Mz, Rt, Mhat;
+  // Workspace of the second transformation: Rᵀ (independent × all), Rᵀ M, and the dependent
+  // block's right-hand sides and solutions (kept to avoid allocation per evaluation).
+  MatX<S> RtT, MRT, dep_rhs, dep_sol;
   VecX<S> Qz, kvec, Qhat, zdd_i;
   Eigen::LLT<MatX<S>> llt;
 

@@ -383,42 +383,56 @@ void solveDynamics(Data<S>& d) {
     }
     d.Qz(static_cast<Eigen::Index>(j)) = d.b[j].dot(d.Fbar[j]) + d.Qjoint(static_cast<Eigen::Index>(j));
   }
-  // Second velocity transformation z' = R z'_i + k: columns of R for the independent
-  // coordinates, k from the constraint bias and the driven accelerations.
+  // Second velocity transformation z' = R z'_i + k, built as Rᵀ: unit columns for the
+  // independent coordinates, the dependent ones from Φ_d R_d = -Φ_i, k from the constraint bias
+  // and the driven accelerations.
   const auto& P = d.part;
+  const Eigen::Index nz = static_cast<Eigen::Index>(n);
   const Eigen::Index ni = static_cast<Eigen::Index>(P.indep.size());
   const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
-  d.Rt = MatX<S>::Zero(static_cast<Eigen::Index>(n), ni);
+  d.RtT.setZero(ni, nz);
   d.kvec.setZero();
-  for (Eigen::Index c = 0; c < ni; ++c) d.Rt(P.indep[static_cast<size_t>(c)], c) = S(1);
+  for (Eigen::Index c = 0; c < ni; ++c) d.RtT(c, P.indep[static_cast<size_t>(c)]) = S(1);
   for (int k : P.driven) d.kvec(k) = d.zdd(k);
   if (nr > 0) {
-    MatX<S> rhs(nr, ni + 1);
+    d.dep_rhs.resize(nr, ni + 1);
     for (Eigen::Index r = 0; r < nr; ++r) {
       const Eigen::Index row = P.rows[static_cast<size_t>(r)];
-      for (Eigen::Index c = 0; c < ni; ++c) rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(c)]);
+      for (Eigen::Index c = 0; c < ni; ++c) d.dep_rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(c)]);
       S s = d.phi_bias(row);
       for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
-      rhs(r, ni) = -s;
+      d.dep_rhs(r, ni) = -s;
     }
-    const MatX<S> sol = d.lu_dep.solve(rhs);
+    d.dep_sol = d.lu_dep.solve(d.dep_rhs);
     for (Eigen::Index r = 0; r < nr; ++r) {
       const Eigen::Index k = P.dep[static_cast<size_t>(r)];
-      d.Rt.row(k) = sol.row(r).head(ni);
-      d.kvec(k) = sol(r, ni);
+      d.RtT.col(k) = d.dep_sol.row(r).head(ni).transpose();
+      d.kvec(k) = d.dep_sol(r, ni);
     }
   }
-  // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k).
-  const MatX<S> MR = d.Mz * d.Rt;
-  d.Mhat = d.Rt.transpose() * MR;
-  d.Qhat = d.Rt.transpose() * (d.Qz - d.Mz * d.kvec);
+  // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k). Rᵀ M uses the tree sparsity of M
+  // (M_ij ≠ 0 only when one of i, j is on the other's path): O(Σ path lengths × n_i).
+  d.MRT.setZero(ni, nz);
+  for (size_t j = 0; j < n; ++j) {
+    const Eigen::Index jj = static_cast<Eigen::Index>(j);
+    for (int i : m.nodes[j].path) {
+      const S& mij = d.Mz(i, jj);
+      d.MRT.col(jj) += mij * d.RtT.col(i);
+      if (i != static_cast<int>(j)) d.MRT.col(i) += mij * d.RtT.col(jj);
+    }
+  }
+  d.Mhat.noalias() = d.MRT * d.RtT.transpose();
+  d.Qhat.noalias() = d.RtT * d.Qz;
+  d.Qhat.noalias() -= d.MRT * d.kvec;
+  d.Rt = d.RtT.transpose();
   d.llt.compute(d.Mhat);
   if (d.llt.info() != Eigen::Success)
     throw NumericalError(d.t, "reduced mass matrix RᵀMR is not positive definite (a body "
                               "without mass on an independent coordinate, or a singular "
                               "coordinate partition)");
   d.zdd_i = d.llt.solve(d.Qhat);
-  d.zdd = d.Rt * d.zdd_i + d.kvec;
+  d.zdd.noalias() = d.Rt * d.zdd_i;
+  d.zdd += d.kvec;
 }
 
 template <class S>

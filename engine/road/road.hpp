@@ -49,6 +49,13 @@ class Road {
     return n;
   }
 
+  // True when no bump reaches into [x0, x1]: the road is the plane z = 0 there.
+  bool flatBetween(double x0, double x1) const {
+    for (const SpeedBump& b : bumps)
+      if (b.x_start < x1 && b.x_start + b.length > x0) return false;
+    return true;
+  }
+
   // h and its derivatives (the bump containing x, if any; bumps do not overlap).
   template <class S>
   RoadLocal<S> local(const S& x, const S& /*y*/) const {

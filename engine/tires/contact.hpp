@@ -187,18 +187,25 @@ ContactGeometry<S> diskContact(const Eigen::Matrix<S, 3, 1>& c, const Eigen::Mat
     return g;
   }
 
-  // Start: deepest point of a coarse grid over the lower rim, then of a fine grid around it
   const V3<double> cd = values(c);
-  const RimBasis<double> bd = rimBasis(ad);
-  const int n = coarseSamples(road, radius, theta_max, samples);
-  const double coarse = 2.0 * theta_max / (n - 1);
-  const double spacing = 2.0 * coarse / (samples - 1);
-  const double start = sampleDeepest(cd, bd, radius, road, 0.0, theta_max, n);
-  S theta = S(sampleDeepest(cd, bd, radius, road, start, coarse, samples));
   const RimBasis<S> b = rimBasis(a);
+  S theta = S(0.0);
+  // On the flat part of the road (no bump under the disk's x extent) the deepest rim point is
+  // the bottom point θ = 0 exactly (f is horizontal, d points down in the wheel plane), for
+  // every value of the inputs, so its derivatives vanish too; no search is needed.
+  const bool flat = road.flatBetween(cd(0) - radius, cd(0) + radius);
+  // Otherwise: deepest point of a coarse grid over the lower rim, then of a fine grid around it
+  const RimBasis<double> bd = rimBasis(ad);
+  const int n = flat ? 0 : coarseSamples(road, radius, theta_max, samples);
+  const double coarse = flat ? 0.0 : 2.0 * theta_max / (n - 1);
+  const double spacing = 2.0 * coarse / (samples - 1);
+  if (!flat) {
+    const double start = sampleDeepest(cd, bd, radius, road, 0.0, theta_max, n);
+    theta = S(sampleDeepest(cd, bd, radius, road, start, coarse, samples));
+  }
 
   // Newton refinement of the stationary point, steps limited to one grid spacing
-  for (int it = 0; it < newton_iterations; ++it) {
+  for (int it = 0; !flat && it < newton_iterations; ++it) {
     const S step = newtonStep(c, b, radius, road, theta);
     const double sv = value(step);
     if (std::fabs(sv) > spacing) break;

@@ -1,0 +1,93 @@
+#pragma once
+// Pieces shared by the benchmark programs: an ODE wrapper that times the RHS calls CVODES makes,
+// and the stage-by-stage breakdown of one right-hand-side evaluation.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <exception>
+#include <functional>
+
+#include "engine/forces/force_elements.hpp"
+#include "engine/integration/simulation.hpp"
+#include "engine/multibody/semi_recursive.hpp"
+
+namespace camber::bench {
+
+// Supplement to rhs/: the mean cost of the RHS evaluations that CVODES really makes while it
+// integrates the model's reference run (the integration loop of camber::simulate without the
+// output recording and the partition health check). At CVODES' trial states the dependent
+// coordinates of a closed loop start Newton from a first-order prediction off the last accepted
+// step and need one or more corrections, which the assembled state of rhs/ does not.
+class TimedOde : public camber::OdeSystem {
+ public:
+  explicit TimedOde(camber::MultibodyOde& ode, const camber::Data<double>& d) : ode_(ode), d_(d) {}
+  int size() const override { return ode_.size(); }
+  void rhs(double t, const double* y, double* ydot) override {
+    const auto w0 = std::chrono::steady_clock::now();
+    ode_.rhs(t, y, ydot);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    ++calls;
+    newton += d_.newton_iterations;
+  }
+  double seconds = 0.0;
+  long calls = 0, newton = 0;
+
+ private:
+  camber::MultibodyOde& ode_;
+  const camber::Data<double>& d_;
+};
+
+
+// Prepares the state a stage benchmark evaluates at (assembled, or in equilibrium, ...).
+using Prepare = std::function<void(camber::Data<double>&)>;
+
+// The stages of one RHS evaluation separately (where the time goes), on the assembled state.
+// Every stage is idempotent there, so it can be repeated on its own.
+enum class Stage { PositionKinematics, Constraints, DependentLu, Velocity, Bias, Forces, Dynamics };
+
+inline void benchStage(benchmark::State& state, const camber::Model* m, Stage stage, const Prepare& prepare) {
+  camber::Data<double> d(*m);
+  try {
+    prepare(d);
+    camber::MultibodyOde ode(d, camber::SolverOptions{});
+    std::vector<double> y, ydot;
+    ode.stateVector(y);
+    ydot.resize(y.size());
+    ode.rhs(d.t, y.data(), ydot.data());
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const auto& rows = d.part.rows;
+  const auto& dep = d.part.dep;
+  const Eigen::Index nr = static_cast<Eigen::Index>(rows.size());
+  camber::MatX<double> Jd(nr, nr);
+  for (auto _ : state) {
+    switch (stage) {
+      case Stage::PositionKinematics: camber::positionKinematics(d); break;
+      case Stage::Constraints: camber::evaluateConstraints(d, true); break;
+      case Stage::DependentLu:
+        // What solvePosition does once per Newton iteration besides the two stages above.
+        for (Eigen::Index i = 0; i < nr; ++i)
+          for (Eigen::Index j = 0; j < nr; ++j)
+            Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
+        d.lu_dep.compute(Jd);
+        break;
+      case Stage::Velocity: camber::solveVelocity(d); break;
+      case Stage::Bias: camber::biasAccelerations(d); break;
+      case Stage::Forces: camber::computeForces(d); break;
+      case Stage::Dynamics: camber::solveDynamics(d); break;
+    }
+    benchmark::DoNotOptimize(d.zdd.data());
+    benchmark::ClobberMemory();
+  }
+}
+
+
+inline const std::pair<const char*, Stage> kStages[] = {
+    {"1-position-kinematics", Stage::PositionKinematics}, {"2-constraints+jacobian", Stage::Constraints},
+    {"3-dependent-lu", Stage::DependentLu},               {"4-velocity", Stage::Velocity},
+    {"5-bias-accelerations", Stage::Bias},                {"6-forces", Stage::Forces},
+    {"7-dynamics", Stage::Dynamics}};
+
+}  // namespace camber::bench

@@ -1,0 +1,175 @@
+// Vehicle benchmarks (Google Benchmark) on the bundled coach, models/coach/coach.json.
+//
+//   rhs/coach/<maneuver>   one right-hand-side evaluation (camber::MultibodyOde::rhs) at the
+//                          maneuver's starting state: steady straight running in equilibrium.
+//   rhs-integrated/coach/<maneuver>   the mean cost of the RHS calls CVODES makes while it
+//                          integrates the maneuver (with the Newton corrections of the position
+//                          problem at trial states); counters us_per_rhs, newton_avg.
+//   stage/coach/<stage>    the stages of one evaluation separately (step-steer start state).
+//   sim/coach/<maneuver>   wall time of the whole run as `camber simulate --maneuver` makes it
+//                          (equilibrium, integration, output channels), counters: steps, RHS
+//                          evaluations, simulated seconds and simulated / wall time (x_realtime).
+//
+// Run: ./build/bench/bench_vehicle [--benchmark_filter=sim/]
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "bench_support.hpp"
+#include "engine/integration/equilibrium.hpp"
+#include "engine/io/model_loader.hpp"
+#include "engine/maneuvers/maneuver.hpp"
+#include "engine/multibody/partition.hpp"
+
+namespace {
+
+struct Case {
+  std::string name;
+  camber::Maneuver maneuver;
+  camber::Model model;  // the coach as the maneuver drives it
+};
+
+std::deque<Case>& cases() {
+  static std::deque<Case> store;
+  return store;
+}
+
+// The maneuver's starting state: assembled, then steady straight running at its speed.
+void startState(camber::Data<double>& d, const camber::Maneuver& man) {
+  const camber::SimulationOptions o = camber::maneuverOptions(man);
+  camber::assemble(d, o.t_start, o.solver);
+  camber::EquilibriumOptions eo;
+  eo.speed = o.equilibrium_speed;
+  camber::solveEquilibrium(d, eo);
+}
+
+void benchRhs(benchmark::State& state, const Case* c) {
+  camber::Data<double> d(c->model);
+  try {
+    startState(d, c->maneuver);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  camber::MultibodyOde ode(d, camber::SolverOptions{});
+  std::vector<double> y;
+  ode.stateVector(y);
+  std::vector<double> ydot(y.size(), 0.0);
+  const double t = d.t;
+  ode.rhs(t, y.data(), ydot.data());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(y.data());
+    ode.rhs(t, y.data(), ydot.data());
+    benchmark::DoNotOptimize(ydot.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["bodies"] = static_cast<double>(c->model.bodies.size());
+  state.counters["coords"] = c->model.nq();
+  state.counters["states"] = static_cast<double>(y.size());
+  state.counters["newton_it"] = d.newton_iterations;
+}
+
+void benchRhsIntegrated(benchmark::State& state, const Case* c) {
+  const camber::SimulationOptions o = camber::maneuverOptions(c->maneuver);
+  double seconds = 0.0;
+  long calls = 0, newton = 0;
+  for (auto _ : state) {
+    camber::Data<double> d(c->model);
+    try {
+      startState(d, c->maneuver);
+      camber::MultibodyOde ode(d, o.solver);
+      camber::bench::TimedOde timed(ode, d);
+      std::vector<double> y, yacc(static_cast<size_t>(ode.size()));
+      ode.stateVector(y);
+      camber::CvodesIntegrator cv(timed, o.integrator);
+      cv.init(o.t_start, y.data(), o.t_end);
+      for (double t = o.t_start; t < o.t_end - 1e-12;) {
+        t = cv.step();
+        cv.interpolate(t, yacc.data());
+        ode.kinematics(t, yacc.data());
+        ode.accept();
+      }
+      seconds += timed.seconds;
+      calls += timed.calls;
+      newton += timed.newton;
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+  }
+  state.counters["rhs_calls"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
+  state.counters["newton_avg"] = calls ? static_cast<double>(newton) / static_cast<double>(calls) : 0.0;
+  state.counters["us_per_rhs"] = calls ? 1e6 * seconds / static_cast<double>(calls) : 0.0;
+}
+
+void benchSim(benchmark::State& state, const Case* c) {
+  const camber::SimulationOptions o = camber::maneuverOptions(c->maneuver);
+  camber::SimulationResult res;
+  double wall = 0.0;
+  for (auto _ : state) {
+    const auto w0 = std::chrono::steady_clock::now();
+    try {
+      res = camber::simulate(c->model, o);
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    benchmark::DoNotOptimize(res.channels.data());
+  }
+  const double n = static_cast<double>(state.iterations());
+  const double simulated = o.t_end - o.t_start;
+  state.counters["steps"] = static_cast<double>(res.stats.steps);
+  state.counters["rhs_evals"] = static_cast<double>(res.rhs_evaluations);
+  state.counters["jac_evals"] = static_cast<double>(res.stats.jac_evals);
+  state.counters["sim_s"] = simulated;
+  state.counters["x_realtime"] = simulated * n / wall;
+}
+
+void registerAll() {
+  const std::string root = CAMBER_SOURCE_DIR;
+  const camber::Model coach = camber::loadModel(root + "/models/coach/coach.json");
+  for (const char* stem : {"step-steer", "speed-bumps"}) {
+    const camber::Maneuver man = camber::loadManeuver(root + "/models/maneuvers/" + stem + ".json");
+    cases().push_back({stem, man, camber::applyManeuver(coach, man)});
+  }
+  for (const Case& c : cases())
+    benchmark::RegisterBenchmark(("rhs/coach/" + c.name).c_str(), benchRhs, &c)->Unit(benchmark::kMicrosecond);
+  for (const Case& c : cases())
+    benchmark::RegisterBenchmark(("rhs-integrated/coach/" + c.name).c_str(), benchRhsIntegrated, &c)
+        ->Unit(benchmark::kMillisecond)
+        ->Iterations(1);
+  const Case* steer = &cases().front();
+  const camber::bench::Prepare start = [steer](camber::Data<double>& d) { startState(d, steer->maneuver); };
+  for (const auto& [label, stage] : camber::bench::kStages)
+    benchmark::RegisterBenchmark((std::string("stage/coach/") + label).c_str(), camber::bench::benchStage,
+                                 &steer->model, stage, start)
+        ->Unit(benchmark::kMicrosecond);
+  for (const Case& c : cases())
+    benchmark::RegisterBenchmark(("sim/coach/" + c.name).c_str(), benchSim, &c)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(3);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  try {
+    registerAll();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_vehicle: %s\n", e.what());
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

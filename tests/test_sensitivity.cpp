@@ -107,3 +107,61 @@ TEST(Sensitivity, DependentSensitivitiesSatisfyTheConstraints) {
 
 }  // namespace
 }  // namespace camber
+
+#include "engine/maneuvers/maneuver.hpp"
+
+namespace camber {
+namespace {
+
+std::string coachFile() { return std::string(CAMBER_SOURCE_DIR) + "/models/coach/coach.json"; }
+Maneuver coachManeuver(const std::string& stem, double t_end, double rtol) {
+  Maneuver man = loadManeuver(std::string(CAMBER_SOURCE_DIR) + "/models/maneuvers/" + stem + ".json");
+  man.t_end = t_end;
+  man.dt_out = 0.01;
+  man.integrator.rtol = rtol;
+  man.integrator.atol = 1e-2 * rtol;
+  return man;
+}
+
+// AD on the coach against central differences of whole runs (equilibrium included).
+void coachAgainstFiniteDifferences(const std::string& stem, double t_end, const std::string& param,
+                                   const std::vector<std::string>& channels, double rel_step, double tol) {
+  const Maneuver man = coachManeuver(stem, t_end, 1e-9);
+  const Model m = applyManeuver(loadModel(coachFile()), man);
+  const SensitivityResult r = simulateWithSensitivities(m, maneuverOptions(man), selectParameters(m, {param}));
+  const double b = m.parameters[static_cast<size_t>(m.findParameter(param))].value, h = rel_step * std::abs(b);
+  const SimulationResult rp = simulate(applyManeuver(loadModel(coachFile(), {{param, b + h}}), man), maneuverOptions(man));
+  const SimulationResult rm = simulate(applyManeuver(loadModel(coachFile(), {{param, b - h}}), man), maneuverOptions(man));
+  for (const std::string& ch : channels) {
+    const auto& vp = test::channel(rp, ch);
+    const auto& vm = test::channel(rm, ch);
+    const auto* ad = r.find(0, ch);
+    ASSERT_NE(ad, nullptr) << ch;
+    double worst = 0, scale = 0;
+    for (size_t k = 0; k < vp.size(); ++k) {
+      const double fd = (vp[k] - vm[k]) / (2 * h);
+      worst = std::max(worst, std::abs((*ad)[k] - fd));
+      scale = std::max(scale, std::abs(fd));
+    }
+    EXPECT_GT(scale, 0.0) << ch;
+    EXPECT_LT(worst, tol * scale) << "coach " << stem << " d" << ch << "/d" << param << ": max |AD - FD| " << worst
+                                  << " of max |FD| " << scale;
+  }
+}
+
+// The initial sensitivities of a run that starts in equilibrium (implicit function theorem on
+// the equilibrium equations, exact Jacobians from ADOL-C) against differences of equilibria.
+TEST(Sensitivity, CoachEquilibriumStateMatchesFiniteDifferences) {
+  coachAgainstFiniteDifferences("step-steer", 0.05, "l0_f", {"q.chassis.z", "q.chassis.pitch", "q.upper_arm_fl.angle"},
+                                1e-4, 1e-5);
+  coachAgainstFiniteDifferences("step-steer", 0.05, "k_r", {"q.chassis.z", "q.chassis.pitch", "q.stab_rl.angle"}, 1e-4,
+                                1e-5);
+}
+
+// Through the step steer's transient: roll against the front stabilizer bar stiffness.
+TEST(Sensitivity, CoachStepSteerRollMatchesFiniteDifferences) {
+  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"q.chassis.roll"}, 1e-3, 1e-5);
+}
+
+}  // namespace
+}  // namespace camber

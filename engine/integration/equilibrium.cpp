@@ -22,9 +22,8 @@ Eigen::Index Layout::size() const {
 
 bool contains(const std::vector<int>& v, int k) { return std::find(v.begin(), v.end(), k) != v.end(); }
 
-}  // namespace
-
-EquilibriumReport solveEquilibrium(Data<double>& d, const EquilibriumOptions& o) {
+// Unknowns and equations by coordinate (see equilibrium.hpp).
+Layout makeLayout(const Data<double>& d) {
   const Model& m = *d.model;
   const VehicleInfo& vi = m.vehicle;
   Layout L;
@@ -41,6 +40,29 @@ EquilibriumReport solveEquilibrium(Data<double>& d, const EquilibriumOptions& o)
     const bool free_cyclic = contains(vi.cyclic, k) && !contains(vi.spin, k) && k != L.forward;
     if (!free_cyclic) L.eq.push_back(k);
   }
+  return L;
+}
+
+}  // namespace
+
+EquilibriumLayout equilibriumLayout(const Data<double>& d) {
+  const Layout L = makeLayout(d);
+  const auto& ind = d.part.indep;
+  const int ni = static_cast<int>(ind.size());
+  auto at = [&](int k) { return static_cast<int>(std::find(ind.begin(), ind.end(), k) - ind.begin()); };
+  EquilibriumLayout out;
+  for (int k : L.pos) out.unknowns.push_back(at(k));
+  for (int k : L.spin) out.unknowns.push_back(ni + at(k));
+  if (L.forward >= 0) out.unknowns.push_back(ni + at(L.forward));
+  for (Eigen::Index c = 0; c < L.nc; ++c) out.unknowns.push_back(2 * ni + static_cast<int>(c));
+  for (int k : L.eq) out.equations.push_back(ni + at(k));
+  for (Eigen::Index c = 0; c < L.nc; ++c) out.equations.push_back(2 * ni + static_cast<int>(c));
+  return out;
+}
+
+EquilibriumReport solveEquilibrium(Data<double>& d, const EquilibriumOptions& o) {
+  const Model& m = *d.model;
+  const Layout L = makeLayout(d);
   const Eigen::Index nu = L.size();
   const Eigen::Index ne = static_cast<Eigen::Index>(L.eq.size()) + L.nc;
   if (nu != ne)

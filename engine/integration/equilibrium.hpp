@@ -28,6 +28,15 @@ struct EquilibriumReport {
   std::vector<std::string> unknowns;
 };
 
+// The equilibrium problem in terms of the ODE state y = [z_i; ż_i; x_c] of MultibodyOde on the
+// current partition: which components of y are unknowns, which components of ẏ must vanish.
+// (Lateral position, yaw and wheel spin angles are free; all other rates are zero.)
+struct EquilibriumLayout {
+  std::vector<int> unknowns;   // indices into y
+  std::vector<int> equations;  // indices into ẏ
+};
+EquilibriumLayout equilibriumLayout(const Data<double>& d);
+
 // Solves in place on an assembled `d` (positions/rates/controller states updated).
 // Throws NumericalError (time 0) when Newton fails, naming the largest residual's coordinate.
 EquilibriumReport solveEquilibrium(Data<double>& d, const EquilibriumOptions& o);

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include "engine/core/adolc_eigen.hpp"
+
+#include <Eigen/LU>
 #include "engine/core/errors.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/integration/equilibrium.hpp"
@@ -38,8 +40,15 @@ class SensitivityOde : public MultibodyOde {
 
   void sensitivityRhs(int ns, double t, const double* y, const double*, const double* const* s,
                       double* const* sdot) override {
+    directional(t, y, s, true, sdot, ns);
+  }
+
+  // Directional derivatives of ẏ = f(t, y; b): out_j = (∂f/∂y) s_j (+ ∂f/∂b_j when
+  // seed_params), for the first `ns` directions (at most the run's number of parameters).
+  void directional(double t, const double* y, const double* const* s, bool seed_params, double* const* sdot,
+                   int ns) {
     kinematics(t, y);  // converged dependent coordinates of the double model at (t, y)
-    seed(s);
+    seed(s, seed_params);
     evaluateMotion(a_, t, zi_.data(), zdi_.data());
     const size_t ni = d_.part.indep.size();
     for (int j = 0; j < ns; ++j) {
@@ -56,7 +65,7 @@ class SensitivityOde : public MultibodyOde {
   const Data<AD>& evaluateAt(double t, const std::vector<std::vector<double>>& s) {
     std::vector<const double*> ptr;
     for (const auto& v : s) ptr.push_back(v.data());
-    seed(ptr.data());
+    seed(ptr.data(), true);
     evaluateMotion(a_, t, zi_.data(), zdi_.data());
     return a_;
   }
@@ -64,7 +73,7 @@ class SensitivityOde : public MultibodyOde {
  private:
   // Copy the double state into the AD workspace and seed: direction j carries s_j on the
   // independent states and the unit vector of parameter j.
-  void seed(const double* const* s) {
+  void seed(const double* const* s, bool seed_params) {
     const size_t ni = d_.part.indep.size(), ns = params_.size();
     a_.part = d_.part;
     for (Eigen::Index k = 0; k < d_.z.size(); ++k) {
@@ -87,7 +96,8 @@ class SensitivityOde : public MultibodyOde {
     }
     for (size_t p = 0; p < a_.params.size(); ++p) {
       a_.params[p] = d_.params[p];
-      for (size_t j = 0; j < ns; ++j) a_.params[p].setADValue(j, params_[j] == static_cast<int>(p) ? 1.0 : 0.0);
+      for (size_t j = 0; j < ns; ++j)
+        a_.params[p].setADValue(j, seed_params && params_[j] == static_cast<int>(p) ? 1.0 : 0.0);
     }
     resolveConstants(a_);
   }
@@ -115,7 +125,7 @@ class SensitivityHooks : public SimulationHooks {
     std::vector<double> y;
     ode.stateVector(y);
     s0_.assign(ns, std::vector<double>(y.size(), 0.0));
-    if (equilibrium_) equilibriumSensitivities(d, ode);
+    if (equilibrium_) equilibriumSensitivities(d, ode);  // otherwise the initial state does not depend on b
     std::vector<double> scale;
     for (int p : params_) scale.push_back(std::max(1e-12, std::abs(m_.parameters[static_cast<size_t>(p)].value)));
     cv.enableSensitivities(static_cast<int>(ns), s0_, scale);
@@ -136,13 +146,51 @@ class SensitivityHooks : public SimulationHooks {
   }
 
  private:
-  // Initial sensitivities of a run that starts from equilibrium: r(u, b) = 0 gives
-  // du/db = -(∂r/∂u)⁻¹ ∂r/∂b, both Jacobians by central differences of the double residual
-  // (∂r/∂b through the model's parameters).
+  // Initial sensitivities of a run that starts from equilibrium. The equilibrium equations
+  // r(u, b) = 0 (components of ẏ, equilibriumLayout) give du/db = -(∂r/∂u)⁻¹ ∂r/∂b by the
+  // implicit function theorem; both Jacobians are exact, from the same ADOL-C evaluation as the
+  // sensitivity right-hand side: ∂r/∂b with the parameter seeds alone, ∂r/∂u column by column
+  // with unit seeds on the state (as many columns per evaluation as there are directions).
   void equilibriumSensitivities(Data<double>& d, MultibodyOde& ode) {
-    (void)d;
-    (void)ode;
-    equilibrium_initial_ = true;
+    const EquilibriumLayout lay = equilibriumLayout(d);
+    std::vector<double> y;
+    ode.stateVector(y);
+    const size_t n = y.size(), ns = params_.size();
+    const double t = d.t;
+    std::vector<std::vector<double>> seeds(ns, std::vector<double>(n, 0.0)), out(ns, std::vector<double>(n, 0.0));
+    auto run = [&](bool with_params) {
+      std::vector<const double*> sp;
+      std::vector<double*> op;
+      for (size_t j = 0; j < ns; ++j) {
+        sp.push_back(seeds[j].data());
+        op.push_back(out[j].data());
+      }
+      ode_->directional(t, y.data(), sp.data(), with_params, op.data(), static_cast<int>(ns));
+    };
+    const Eigen::Index nu = static_cast<Eigen::Index>(lay.unknowns.size());
+    const Eigen::Index ne = static_cast<Eigen::Index>(lay.equations.size());
+    MatX<double> B(ne, static_cast<Eigen::Index>(ns)), A(ne, nu);
+    run(true);
+    for (Eigen::Index e = 0; e < ne; ++e)
+      for (size_t j = 0; j < ns; ++j) B(e, static_cast<Eigen::Index>(j)) = out[j][static_cast<size_t>(lay.equations[static_cast<size_t>(e)])];
+    for (Eigen::Index c0 = 0; c0 < nu; c0 += static_cast<Eigen::Index>(ns)) {
+      for (auto& v : seeds) std::fill(v.begin(), v.end(), 0.0);
+      const Eigen::Index cols = std::min<Eigen::Index>(static_cast<Eigen::Index>(ns), nu - c0);
+      for (Eigen::Index c = 0; c < cols; ++c) seeds[static_cast<size_t>(c)][static_cast<size_t>(lay.unknowns[static_cast<size_t>(c0 + c)])] = 1.0;
+      run(false);
+      for (Eigen::Index c = 0; c < cols; ++c)
+        for (Eigen::Index e = 0; e < ne; ++e)
+          A(e, c0 + c) = out[static_cast<size_t>(c)][static_cast<size_t>(lay.equations[static_cast<size_t>(e)])];
+    }
+    ode.evaluate(t, y.data());  // leave the double workspace at the equilibrium state
+    Eigen::FullPivLU<MatX<double>> lu(A);
+    if (lu.rank() < nu)
+      throw NumericalError(t, "the equilibrium Jacobian is singular (rank " + std::to_string(lu.rank()) + " of " +
+                                  std::to_string(nu) + "): initial sensitivities are undefined");
+    const MatX<double> du = lu.solve(-B);
+    for (size_t j = 0; j < ns; ++j)
+      for (Eigen::Index c = 0; c < nu; ++c)
+        s0_[j][static_cast<size_t>(lay.unknowns[static_cast<size_t>(c)])] = du(c, static_cast<Eigen::Index>(j));
   }
 
   void record(const Data<AD>& a) {
@@ -177,7 +225,6 @@ class SensitivityHooks : public SimulationHooks {
   std::vector<int> params_;
   SensitivityResult& out_;
   bool equilibrium_;
-  bool equilibrium_initial_ = false;
   bool first_ = true;
   SensitivityOde* ode_ = nullptr;
   std::vector<std::vector<double>> s0_;

@@ -9,6 +9,7 @@ void registerCheck(CLI::App& app);
 void registerSimulate(CLI::App& app);
 void registerStudy(CLI::App& app);
 void registerEquilibrium(CLI::App& app);
+void registerSensitivity(CLI::App& app);
 void registerTire(CLI::App& app);
 
 }  // namespace camber::app

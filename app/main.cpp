@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   camber::app::registerSimulate(app);
   camber::app::registerStudy(app);
   camber::app::registerEquilibrium(app);
+  camber::app::registerSensitivity(app);
   camber::app::registerTire(app);
   try {
     app.parse(argc, argv);

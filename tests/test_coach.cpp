@@ -67,7 +67,7 @@ std::vector<std::string> tireNames() {
   return n;
 }
 
-// docs/coach.md lists these 15 independent coordinates (and the 20 closure equations).
+// docs/coach.md lists these 15 independent coordinates (and the 21 closure equations).
 TEST(Coach, HasTheDocumentedDegreesOfFreedom) {
   Data<double> d(coach());
   const PartitionInfo info = assemble(d);

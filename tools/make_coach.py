@@ -130,7 +130,7 @@ UA_AXIS = [0.0, 0.50, 0.72]             # upper wishbone inner axis (along x): 0
 UA_PIVOTS = (0.18, -0.18)
 WC_F = [0.0, YW_F, Z_WF]                # wheel centre
 SPRING_F_LO = [0.0, 0.74, 0.40]         # air spring seat on the lower wishbone (pedestal), MR ~ 0.64
-DAMPER_F_LO = [0.16, 0.80, 0.38]        # damper eye on the lower wishbone, MR ~ 0.79
+DAMPER_F_LO = [0.16, 0.80, 0.38]        # damper eye on the lower wishbone, MR ~ 0.76
 DAMPER_F_UP = [0.18, 0.72, 0.95]        # damper top on the bodywork (slightly inclined inboard)
 PITMAN_PIVOT = [0.85, 0.64, 0.90]       # steering box output shaft (axis +y: positive angle steers left)
 PITMAN_END = [0.85, 0.64, 0.68]         # drop-arm ball: 0.22 m below the shaft, drag link fore-aft
@@ -347,7 +347,7 @@ bodywork = [
      f"front half of the bodywork and frame, x from {OVERHANG_F} to {X_SPLIT} m (the paper splits the body in two at a revolute joint about X for its torsion). Mass and com: the sprung mass {M_SPRUNG:.0f} kg (17048 kg minus {M_OTHERS:.0f} kg of suspension, wheels, bars, links) is placed so that the static axle loads are 6.3 t / 10.7 t (of 17.0 t, scaled to 17.048 t) and the whole-vehicle com is {H_CG} m high; the split puts the front-half com at x = {X1} m (estimate). Inertias: the two halves together have roll {I_SPRUNG['roll']:.3g}, pitch {I_SPRUNG['pitch']:.3g}, yaw {I_SPRUNG['yaw']:.3g} kg m^2 about the sprung com (coach-data ranges); roll split by mass, pitch/yaw own parts by m L^2"),
     ("body_rear", M2, [X2, 0.0, ZS], I2 + [0, 0, 0],
      box([L2, WIDTH, BODY_H], [(X_SPLIT + X_REAR_END) / 2, 0, Z_BODY_BOTTOM + BODY_H / 2]),
-     f"rear half of the bodywork and frame with the rear engine and gearbox, x from {X_SPLIT} to {X_REAR_END} m; com at x = {X2} m (estimate, behind the geometric middle {(X_SPLIT + X_REAR_END) / 2} m because of the engine); see body_front for the mass and inertia reasoning"),
+     f"rear half of the bodywork and frame with the rear engine and gearbox, x from {X_SPLIT} to {X_REAR_END} m; com at x = {X2} m (estimate, behind the geometric middle {r((X_SPLIT + X_REAR_END) / 2, 3)} m because of the engine); see body_front for the mass and inertia reasoning"),
 ]
 
 def body_json(b):

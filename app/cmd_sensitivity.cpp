@@ -1,0 +1,134 @@
+// camber sensitivity MODEL.json --maneuver M.json [--params all|NAME,...] --out DIR
+// State sensitivities by direct differentiation (ADOL-C + CVODES), their time histories and the
+// paper's Table 2 ranking.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/options.hpp"
+#include "engine/io/atomic_file.hpp"
+#include "engine/io/model_loader.hpp"
+#include "engine/io/results.hpp"
+#include "engine/maneuvers/maneuver.hpp"
+#include "engine/sensitivity/ranking.hpp"
+
+namespace camber::app {
+
+namespace {
+
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  size_t a = 0;
+  while (a <= s.size()) {
+    const size_t b = s.find(',', a);
+    const std::string item = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
+    if (!item.empty()) out.push_back(item);
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return out;
+}
+
+// "N/m" -> "m/(N/m)": the unit of d(channel)/d(parameter).
+std::string ratioUnit(const std::string& num, const std::string& den) {
+  if (den.empty() || den == "-") return num;
+  return num + "/(" + den + ")";
+}
+
+}  // namespace
+
+void printRanking(const std::string& title, const std::vector<RankEntry>& rank) {
+  std::printf("%s\n", title.c_str());
+  std::printf("  %-4s %-10s %14s %16s  %-28s %8s %12s  %s\n", "rank", "parameter", "max|dq/db~|", "dq/db", "coordinate",
+              "t [s]", "rel. b/q dq/db", "(unit of dq/db)");
+  int i = 1;
+  for (const RankEntry& e : rank)
+    std::printf("  %-4d %-10s %14.6g %16.6g  %-28s %8.3f %12.4g  (m or rad per %s)\n", i++, e.name.c_str(), e.normalised,
+                e.raw, e.coordinate.c_str(), e.time, e.relative, e.unit.c_str());
+}
+
+void registerSensitivity(CLI::App& app) {
+  auto* cmd = app.add_subcommand("sensitivity",
+                                 "State sensitivities by direct differentiation (ADOL-C, CVODES) with the parameter ranking");
+  static std::string file, maneuver, params = "all", out;
+  static std::vector<std::string> sets;
+  static double rtol = 0, atol = 0;
+  cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--params", params, "all, or a comma-separated list of parameter names")->capture_default_str();
+  cmd->add_option("--out", out, "Output folder (created if missing)")->required();
+  cmd->add_option("--rtol", rtol, "Relative tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--atol", atol, "Absolute tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
+  cmd->callback([] {
+    const Maneuver man = loadManeuver(maneuver);
+    const Model m = applyManeuver(loadModel(file, parseSets(sets)), man);
+    SimulationOptions opt = maneuverOptions(man);
+    if (rtol > 0) opt.integrator.rtol = rtol;
+    if (atol > 0) opt.integrator.atol = atol;
+    const std::vector<int> sel = selectParameters(m, splitList(params));
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec || !fs::is_directory(out)) throw InputError(out, "--out", "cannot create the output folder: " + ec.message());
+    const SensitivityResult r = simulateWithSensitivities(m, opt, sel);
+    const std::vector<RankEntry> rank = rankParameters(m, r);
+    // States (as camber simulate writes them).
+    writeResultsCsv((fs::path(out) / "states.csv").string(), r.simulation);
+    // One CSV per parameter: t, then d<channel>/d<parameter>.
+    const auto& t = r.simulation.find("t")->values;
+    for (size_t j = 0; j < sel.size(); ++j) {
+      const Parameter& p = m.parameters[static_cast<size_t>(sel[j])];
+      writeFileAtomically((fs::path(out) / ("d_" + p.name + ".csv")).string(), [&](std::ostream& os) {
+        os << "t";
+        for (size_t c = 0; c < r.names.size(); ++c) os << ",d" << r.names[c] << "/d" << p.name;
+        os << "\n" << std::setprecision(10);
+        for (size_t k = 0; k < t.size(); ++k) {
+          os << t[k];
+          for (size_t c = 0; c < r.names.size(); ++c) os << ',' << r.values[j][c][k];
+          os << '\n';
+        }
+      });
+    }
+    // Units of every column, and the ranking.
+    nlohmann::json units = nlohmann::json::object(), table = nlohmann::json::array();
+    for (size_t j = 0; j < sel.size(); ++j) {
+      const Parameter& p = m.parameters[static_cast<size_t>(sel[j])];
+      for (size_t c = 0; c < r.names.size(); ++c)
+        units["d" + r.names[c] + "/d" + p.name] = ratioUnit(r.units[c], p.unit);
+    }
+    int i = 1;
+    for (const RankEntry& e : rank) {
+      const Parameter& p = m.parameters[static_cast<size_t>(e.param)];
+      table.push_back({{"rank", i++},
+                       {"parameter", e.name},
+                       {"unit", e.unit},
+                       {"value", p.value},
+                       {"lower", p.lower},
+                       {"upper", p.upper},
+                       {"max_abs_normalised_sensitivity", e.normalised},
+                       {"normalised_unit", "m or rad (per unit of the normalised parameter, eq. 14)"},
+                       {"raw_sensitivity", e.raw},
+                       {"coordinate", e.coordinate},
+                       {"time_s", e.time},
+                       {"max_abs_relative_sensitivity", e.relative},
+                       {"relative_coordinate", e.relative_coordinate}});
+    }
+    const nlohmann::json doc = {{"model", m.name},
+                                {"maneuver", man.name},
+                                {"integrator", {{"rtol", opt.integrator.rtol}, {"atol", opt.integrator.atol}}},
+                                {"steps", r.simulation.stats.steps},
+                                {"wall_seconds", r.simulation.wall_seconds},
+                                {"ranking", table},
+                                {"units", units}};
+    writeFileAtomically((fs::path(out) / "ranking.json").string(), [&](std::ostream& os) { os << doc.dump(1) << "\n"; });
+    printRanking(m.name + ", " + man.name + ": parameters by maximum absolute position sensitivity", rank);
+    std::printf("%zu parameters, %ld steps, %.2f s wall; wrote %s/{states.csv, d_<parameter>.csv, ranking.json}\n",
+                sel.size(), r.simulation.stats.steps, r.simulation.wall_seconds, out.c_str());
+  });
+}
+
+}  // namespace camber::app

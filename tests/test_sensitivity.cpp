@@ -160,7 +160,45 @@ TEST(Sensitivity, CoachEquilibriumStateMatchesFiniteDifferences) {
 
 // Through the step steer's transient: roll against the front stabilizer bar stiffness.
 TEST(Sensitivity, CoachStepSteerRollMatchesFiniteDifferences) {
-  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"q.chassis.roll"}, 1e-3, 1e-5);
+  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"q.chassis.roll", "vehicle.roll"}, 1e-3, 1e-5);
+}
+
+// Accelerations: the central difference of d(a_y)/dk_stab_f is limited by integrator noise
+// (relative error 1.2e-3, 1.2e-4, 3.2e-5 at relative steps 1e-4, 1e-3, 1e-2 with rtol 1e-9), so
+// the comparison uses the largest step and 4 digits; ImplicitDynamicsEqualsFullAD checks the
+// AD accelerations to rounding.
+TEST(Sensitivity, CoachStepSteerLateralAccelerationMatchesFiniteDifferences) {
+  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"vehicle.ay"}, 1e-2, 1e-4);
+}
+
+}  // namespace
+}  // namespace camber
+
+namespace camber {
+namespace {
+
+// Two ways of differentiating the dynamics stage must agree to rounding: ADOL-C through the
+// whole evaluation (mass matrix and Cholesky in AD scalars) and the implicit function theorem on
+// Maggi's equations with double solves (the default).
+TEST(Sensitivity, ImplicitDynamicsEqualsFullAD) {
+  const Maneuver man = coachManeuver("speed-bumps", 0.8, 1e-6);
+  const Model m = applyManeuver(loadModel(coachFile()), man);
+  const auto sel = selectParameters(m, {"l0_f", "c1_r", "k_f"});
+  const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::ImplicitDynamics);
+  const SensitivityResult b = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::FullAD);
+  ASSERT_EQ(a.names, b.names);
+  for (size_t j = 0; j < sel.size(); ++j)
+    for (const char* ch : {"q.chassis.z", "qd.chassis.pitch", "qdd.chassis.z", "vehicle.az", "tire.fl.fz"}) {
+      const auto& x = *a.find(j, ch);
+      const auto& y = *b.find(j, ch);
+      double worst = 0, scale = 0;
+      for (size_t k = 0; k < x.size(); ++k) {
+        worst = std::max(worst, std::abs(x[k] - y[k]));
+        scale = std::max(scale, std::abs(y[k]));
+      }
+      EXPECT_GT(scale, 0.0) << ch;
+      EXPECT_LT(worst, 1e-6 * scale) << ch << " d/d" << m.parameters[static_cast<size_t>(sel[j])].name;
+    }
 }
 
 }  // namespace

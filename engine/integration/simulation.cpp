@@ -10,6 +10,7 @@
 #include "engine/core/errors.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/integration/equilibrium.hpp"
+#include "engine/integration/vehicle_channels.hpp"
 
 namespace camber {
 
@@ -75,49 +76,6 @@ const Channel* SimulationResult::find(const std::string& name) const {
 
 ChannelRecorder::ChannelRecorder(const Model& m) : m_(&m) {}
 
-namespace {
-
-// Acceleration of node n: A0_n + Σ_{j on its path} b_j z̈_j.
-Vec6<double> nodeAcceleration(const Data<double>& d, int n) {
-  Vec6<double> A = d.A0[static_cast<size_t>(n)];
-  for (int j : d.model->nodes[static_cast<size_t>(n)].path) A += d.b[static_cast<size_t>(j)] * d.zdd(j);
-  return A;
-}
-
-// Vehicle channels (ISO 8855): bodywork speed, accelerations of its centre of mass in its own
-// axes (kinematic, without gravity), attitude (yaw-pitch-roll of its frame), yaw rate, sideslip,
-// road-wheel steer angles relative to the bodywork.
-template <class Add>
-void recordVehicle(const Model& m, const Data<double>& d, Add& add) {
-  const int b = m.vehicle.bodywork;
-  const int n = m.bodies[static_cast<size_t>(b)].node;
-  const Mat3<double>& R = d.R[static_cast<size_t>(n)];
-  const Vec6<double>& Z = d.Z[static_cast<size_t>(n)];
-  const Vec6<double> A = nodeAcceleration(d, n);
-  const Vec3<double> c = d.c[static_cast<size_t>(b)];
-  const Vec3<double> w = Z.tail<3>();
-  const Vec3<double> v = Z.head<3>() + w.cross(c);
-  const Vec3<double> a = A.head<3>() + A.tail<3>().cross(c) + w.cross(v);
-  const Vec3<double> vb = R.transpose() * v, ab = R.transpose() * a;
-  add("vehicle.speed", "m/s", vb.x());
-  add("vehicle.ax", "m/s²", ab.x());
-  add("vehicle.ay", "m/s²", ab.y());
-  add("vehicle.az", "m/s²", ab.z());
-  add("vehicle.roll", "rad", std::atan2(R(2, 1), R(2, 2)));
-  add("vehicle.pitch", "rad", -std::asin(std::clamp(R(2, 0), -1.0, 1.0)));
-  add("vehicle.yaw", "rad", std::atan2(R(1, 0), R(0, 0)));
-  add("vehicle.yaw_rate", "rad/s", w.z());
-  add("vehicle.sideslip", "rad", std::atan2(vb.y(), std::max(1e-9, std::abs(vb.x()))));
-  for (const ForceElement& e : m.forces) {
-    if (e.kind != ForceElement::Kind::Tire) continue;
-    const int wn = m.bodies[static_cast<size_t>(e.body_a)].node;
-    if (wn < 0) continue;
-    const Vec3<double> axis = R.transpose() * (d.R[static_cast<size_t>(wn)] * e.axis);
-    add("steer." + e.name, "rad", std::atan2(-axis.x(), axis.y() >= 0 ? axis.y() : -axis.y()) * (axis.y() >= 0 ? 1.0 : -1.0));
-  }
-}
-
-}  // namespace
 
 void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) const {
   const Model& m = *m_;
@@ -167,7 +125,7 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
   const char* ax[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) add(std::string("momentum.linear.") + ax[i], "kg m/s", H(i));
   for (int i = 0; i < 3; ++i) add(std::string("momentum.angular.") + ax[i], "kg m²/s", H(3 + i));
-  if (m.vehicle.present) recordVehicle(m, d, add);
+  if (m.vehicle.present) vehicleChannels(m, d, add);
   const double T = kineticEnergy(d), V = potentialEnergy(d);
   add("energy.kinetic", "J", T);
   add("energy.potential", "J", V);

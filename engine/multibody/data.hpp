@@ -58,6 +58,11 @@ struct Data {
   VecX<S> phi, phi_bias;
   MatX<S> phi_z;
   Eigen::PartialPivLU<MatX<S>> lu_dep;  // factorization of Φ_d (selected rows × dependent)
+  // Traceless AD only: the factorization of Φ_d's values from a double evaluation at the same
+  // state. When set, solves with Φ_d use x = A⁻¹ b, dx = A⁻¹ (db - dA x) in double arithmetic
+  // instead of an LU in AD scalars, and the position problem takes its single AD correction
+  // with it (see depSolve in semi_recursive.hxx).
+  const Eigen::PartialPivLU<MatX<double>>* lu_value = nullptr;
   int newton_iterations = 0;
 
   // Force stage: Cartesian forces per body [f; n_O] (moment about the ground origin), and

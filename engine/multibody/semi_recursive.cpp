@@ -15,6 +15,8 @@ namespace camber {
   template void solveVelocity<S>(Data<S>&);                                                \
   template void biasAccelerations<S>(Data<S>&);                                            \
   template void solveDynamics<S>(Data<S>&);                                                \
+  template void accelerationsFrom<S>(Data<S>&, const VecX<S>&);                            \
+  template VecX<S> maggiResidual<S>(Data<S>&);                                              \
   template void evaluateMotion<S>(Data<S>&, double, const S*, const S*, const SolverOptions&); \
   template S kineticEnergy<S>(const Data<S>&);                                             \
   template Mat6<S> bodyInertia<S>(const S&, const Vec3<S>&, const Mat3<S>&);               \

@@ -36,6 +36,17 @@ template <class S> void biasAccelerations(Data<S>& d);
 // Dynamics stage: Maggi's equations for z̈_i, then all z̈. Needs d.F and d.Qjoint.
 template <class S> void solveDynamics(Data<S>& d);
 
+// All accelerations from given independent ones: d.zdd_i = zdd_i, driven z̈ from their
+// functions (already in d.zdd), dependent from the acceleration constraints
+// Φ_d z̈_d = -(Φ_i z̈_i + Φ_k z̈_k + Φ̈_bias). Needs the position, velocity and bias stages.
+template <class S> void accelerationsFrom(Data<S>& d, const VecX<S>& zdd_i);
+// Residual of Maggi's equations at the accelerations in d.zdd: G = Rᵀ (M z̈ - Q), by a
+// recursive inverse dynamics (no mass matrix formed) and one transposed solve with Φ_d
+// (Rᵀ v = v_i - Φ_iᵀ Φ_d⁻ᵀ v_d). G = 0 exactly when d.zdd solves the equations of motion, and
+// ∂G/∂z̈_i = Rᵀ M R: derivatives of z̈_i follow as -M̂⁻¹ dG (implicit function theorem), which
+// is how the sensitivity equations avoid differentiating the dense linear algebra.
+template <class S> VecX<S> maggiResidual(Data<S>& d);
+
 // The whole right-hand side: positions (independent ones given), velocities (independent
 // given), forces, accelerations. On return d.z, d.zd, d.zdd hold the full state.
 template <class S>

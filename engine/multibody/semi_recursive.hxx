@@ -3,6 +3,7 @@
 #include <cmath>
 #include <type_traits>
 
+#include "engine/core/adolc_eigen.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/scalar.hpp"
 #include "engine/forces/force_elements.hpp"
@@ -187,6 +188,44 @@ void setDriven(Data<S>& d, double t) {
   }
 }
 
+// x = Φ_d⁻¹ b (or Φ_d⁻ᵀ b). With a double factorization of Φ_d's values (d.lu_value, traceless
+// AD), values and derivatives are solved in double: dx = A⁻¹ (db - dA x), dA from d.phi_z.
+template <class S>
+VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
+  if constexpr (std::is_same_v<S, adtl::adouble>) {
+    if (d.lu_value) {
+      const auto& rows = d.part.rows;
+      const auto& dep = d.part.dep;
+      const Eigen::Index nr = b.size();
+      VecX<double> bv(nr);
+      for (Eigen::Index i = 0; i < nr; ++i) bv(i) = b(i).getValue();
+      const VecX<double> xv = transposed ? VecX<double>(d.lu_value->transpose().solve(bv)) : VecX<double>(d.lu_value->solve(bv));
+      // A x (or Aᵀ x) with x passive: its derivatives are dA x.
+      VecX<S> Ax(nr);
+      for (Eigen::Index i = 0; i < nr; ++i) {
+        S s = S(0);
+        for (Eigen::Index k = 0; k < nr; ++k) {
+          const S& a = transposed ? d.phi_z(rows[static_cast<size_t>(k)], dep[static_cast<size_t>(i)])
+                                  : d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(k)]);
+          s += a * xv(k);
+        }
+        Ax(i) = s;
+      }
+      VecX<S> x(nr);
+      for (Eigen::Index i = 0; i < nr; ++i) x(i) = xv(i);
+      VecX<double> r(nr);
+      for (size_t j = 0; j < adtl::getNumDir(); ++j) {
+        for (Eigen::Index i = 0; i < nr; ++i) r(i) = b(i).getADValue(j) - Ax(i).getADValue(j);
+        const VecX<double> dx = transposed ? VecX<double>(d.lu_value->transpose().solve(r)) : VecX<double>(d.lu_value->solve(r));
+        for (Eigen::Index i = 0; i < nr; ++i) x(i).setADValue(j, dx(i));
+      }
+      return x;
+    }
+  }
+  if (transposed) return d.lu_dep.transpose().solve(b);
+  return d.lu_dep.solve(b);
+}
+
 template <class S>
 void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   d.t = t;
@@ -208,6 +247,21 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   // the Jacobian of the final configuration.
   constexpr bool plain = std::is_same_v<S, double>;
   bool final_step = false;
+  if constexpr (std::is_same_v<S, adtl::adouble>) {
+    if (d.lu_value) {
+      // The dependent values are converged already (the double evaluation at this state):
+      // one correction with the double factorization gives dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b).
+      positionKinematics(d);
+      evaluateConstraints(d, true);
+      for (Eigen::Index i = 0; i < nr; ++i) res(i) = d.phi(rows[static_cast<size_t>(i)]);
+      const VecX<S> dz = depSolve(d, res);
+      for (Eigen::Index j = 0; j < nr; ++j) d.z(dep[static_cast<size_t>(j)]) -= dz(j);
+      positionKinematics(d);
+      evaluateConstraints(d, true);
+      d.newton_iterations = 1;
+      return;
+    }
+  }
   for (int it = 0;; ++it) {
     positionKinematics(d);
     evaluateConstraints(d, true);
@@ -253,7 +307,7 @@ void solveVelocity(Data<S>& d) {
       for (int k : d.part.driven) s += d.phi_z(rows[static_cast<size_t>(i)], k) * d.zd(k);
       rhs(i) = -s;
     }
-    const VecX<S> zdd = d.lu_dep.solve(rhs);
+    const VecX<S> zdd = depSolve(d, rhs);
     for (Eigen::Index j = 0; j < nr; ++j) d.zd(dep[static_cast<size_t>(j)]) = zdd(j);
   }
   // First velocity transformation, base to tip: Z_k = Z_parent + b_k ż_k.
@@ -433,6 +487,75 @@ void solveDynamics(Data<S>& d) {
   d.zdd_i = d.llt.solve(d.Qhat);
   d.zdd.noalias() = d.Rt * d.zdd_i;
   d.zdd += d.kvec;
+}
+
+template <class S>
+void accelerationsFrom(Data<S>& d, const VecX<S>& zdd_i) {
+  const auto& P = d.part;
+  d.zdd_i = zdd_i;
+  for (size_t c = 0; c < P.indep.size(); ++c) d.zdd(P.indep[c]) = zdd_i(static_cast<Eigen::Index>(c));
+  const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
+  if (nr == 0) return;
+  VecX<S> rhs(nr);
+  for (Eigen::Index r = 0; r < nr; ++r) {
+    const Eigen::Index row = P.rows[static_cast<size_t>(r)];
+    S s = d.phi_bias(row);
+    for (int k : P.indep) s += d.phi_z(row, k) * d.zdd(k);
+    for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
+    rhs(r) = -s;
+  }
+  const VecX<S> zdd_d = depSolve(d, rhs);
+  for (Eigen::Index r = 0; r < nr; ++r) d.zdd(P.dep[static_cast<size_t>(r)]) = zdd_d(r);
+}
+
+template <class S>
+VecX<S> maggiResidual(Data<S>& d) {
+  const Model& m = *d.model;
+  const size_t n = m.nodes.size();
+  // Per body: Mb (A0 + Σ_path b_j z̈_j) + h - F, accumulated tip to base; then
+  // (M z̈ - Q)_k = b_kᵀ Ē_k - Qjoint_k.
+  for (size_t k = 0; k < n; ++k) d.Fbar[k].setZero();
+  std::vector<Vec6<S>> A(n);
+  for (size_t k = 0; k < n; ++k) {
+    const int pa = m.nodes[k].parent;
+    A[k] = d.A0[k] + d.b[k] * d.zdd(static_cast<Eigen::Index>(k));
+    if (pa >= 0) A[k] += A[static_cast<size_t>(pa)] - d.A0[static_cast<size_t>(pa)];
+  }
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    const int nd = m.bodies[i].node;
+    if (nd < 0) continue;
+    const size_t k = static_cast<size_t>(nd);
+    const Mat6<S> Mb = bodyInertia(d.mass[i], d.c[i], d.J[i]);
+    const Vec3<S> w = d.Z[k].template tail<3>();
+    const Vec3<S> vG = d.Z[k].template head<3>() + w.cross(d.c[i]);
+    const Vec3<S> fi = d.mass[i] * w.cross(vG);
+    Vec6<S> h;
+    h << fi, d.c[i].cross(fi) + w.cross(d.J[i] * w);
+    d.Fbar[k] += Mb * A[k] + h - d.F[i];
+  }
+  for (size_t kk = n; kk-- > 0;) {
+    const int pa = m.nodes[kk].parent;
+    if (pa >= 0) d.Fbar[static_cast<size_t>(pa)] += d.Fbar[kk];
+  }
+  VecX<S> res(static_cast<Eigen::Index>(n));
+  for (size_t k = 0; k < n; ++k)
+    res(static_cast<Eigen::Index>(k)) = d.b[k].dot(d.Fbar[k]) - d.Qjoint(static_cast<Eigen::Index>(k));
+  const auto& P = d.part;
+  const Eigen::Index ni = static_cast<Eigen::Index>(P.indep.size());
+  const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
+  VecX<S> G(ni);
+  for (Eigen::Index c = 0; c < ni; ++c) G(c) = res(P.indep[static_cast<size_t>(c)]);
+  if (nr > 0) {
+    VecX<S> rd(nr);
+    for (Eigen::Index r = 0; r < nr; ++r) rd(r) = res(P.dep[static_cast<size_t>(r)]);
+    const VecX<S> lam = depSolve(d, rd, true);  // Φ_d⁻ᵀ v_d
+    for (Eigen::Index c = 0; c < ni; ++c) {
+      S s = S(0);
+      for (Eigen::Index r = 0; r < nr; ++r) s += d.phi_z(P.rows[static_cast<size_t>(r)], P.indep[static_cast<size_t>(c)]) * lam(r);
+      G(c) -= s;
+    }
+  }
+  return G;
 }
 
 template <class S>

@@ -9,6 +9,7 @@
 #include "engine/core/errors.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/integration/equilibrium.hpp"
+#include "engine/integration/vehicle_channels.hpp"
 
 namespace camber {
 namespace {
@@ -35,8 +36,8 @@ using AD = adtl::adouble;
 // one direction per parameter).
 class SensitivityOde : public MultibodyOde {
  public:
-  SensitivityOde(Data<double>& d, SolverOptions so, std::vector<int> params)
-      : MultibodyOde(d, so), d_(d), params_(std::move(params)), a_(*d.model) {}
+  SensitivityOde(Data<double>& d, SolverOptions so, std::vector<int> params, SensitivityMethod method)
+      : MultibodyOde(d, so), d_(d), params_(std::move(params)), a_(*d.model), method_(method) {}
 
   void sensitivityRhs(int ns, double t, const double* y, const double*, const double* const* s,
                       double* const* sdot) override {
@@ -47,10 +48,17 @@ class SensitivityOde : public MultibodyOde {
   // seed_params), for the first `ns` directions (at most the run's number of parameters).
   void directional(double t, const double* y, const double* const* s, bool seed_params, double* const* sdot,
                    int ns) {
-    kinematics(t, y);  // converged dependent coordinates of the double model at (t, y)
-    seed(s, seed_params);
-    evaluateMotion(a_, t, zi_.data(), zdi_.data());
     const size_t ni = d_.part.indep.size();
+    if (method_ == SensitivityMethod::FullAD) {
+      kinematics(t, y);  // converged dependent coordinates of the double model at (t, y)
+      seed(s, seed_params);
+      a_.lu_value = nullptr;
+      evaluateMotion(a_, t, zi_.data(), zdi_.data());
+    } else {
+      evaluate(t, y);  // double: z̈_i and the Cholesky factor of M̂ at (t, y)
+      seed(s, seed_params);
+      implicitDynamics(t, ns);
+    }
     for (int j = 0; j < ns; ++j) {
       for (size_t i = 0; i < ni; ++i) {
         sdot[j][i] = s[j][ni + i];
@@ -66,11 +74,44 @@ class SensitivityOde : public MultibodyOde {
     std::vector<const double*> ptr;
     for (const auto& v : s) ptr.push_back(v.data());
     seed(ptr.data(), true);
-    evaluateMotion(a_, t, zi_.data(), zdi_.data());
+    if (method_ == SensitivityMethod::FullAD) {
+      a_.lu_value = nullptr;
+      evaluateMotion(a_, t, zi_.data(), zdi_.data());
+    } else implicitDynamics(t, static_cast<int>(params_.size()));
     return a_;
   }
 
  private:
+  // Position, velocity and force stages in AD; accelerations by the implicit function theorem
+  // on Maggi's equations: G(z̈_i, y, b) = Rᵀ (M z̈ - Q) = 0, so dz̈_i = -M̂⁻¹ dG with M̂ = Rᵀ M R
+  // factorized by the double evaluation at the same state and dG from ADOL-C at the double
+  // z̈_i (maggiResidual: recursive inverse dynamics, no dense AD linear algebra). The
+  // dependent accelerations' derivatives then follow from the acceleration constraints.
+  void implicitDynamics(double t, int ns) {
+    a_.lu_value = &d_.lu_dep;  // all solves with Φ_d in double (depSolve)
+    const auto& ind = d_.part.indep;
+    for (size_t i = 0; i < ind.size(); ++i) {
+      a_.z(ind[i]) = zi_[i];
+      a_.zd(ind[i]) = zdi_[i];
+    }
+    solvePosition(a_, t);
+    solveVelocity(a_);
+    biasAccelerations(a_);
+    computeForces(a_);
+    const Eigen::Index ni = static_cast<Eigen::Index>(ind.size());
+    VecX<AD> zdd_i(ni);
+    for (Eigen::Index i = 0; i < ni; ++i) zdd_i(i) = d_.zdd_i(i);
+    accelerationsFrom(a_, zdd_i);
+    const VecX<AD> G = maggiResidual(a_);
+    VecX<double> g(ni);
+    for (int j = 0; j < ns; ++j) {
+      for (Eigen::Index i = 0; i < ni; ++i) g(i) = G(i).getADValue(static_cast<size_t>(j));
+      const VecX<double> dz = -d_.llt.solve(g);
+      for (Eigen::Index i = 0; i < ni; ++i) zdd_i(i).setADValue(static_cast<size_t>(j), dz(i));
+    }
+    accelerationsFrom(a_, zdd_i);
+  }
+
   // Copy the double state into the AD workspace and seed: direction j carries s_j on the
   // independent states and the unit vector of parameter j.
   void seed(const double* const* s, bool seed_params) {
@@ -105,17 +146,19 @@ class SensitivityOde : public MultibodyOde {
   Data<double>& d_;
   std::vector<int> params_;
   Data<AD> a_;
+  SensitivityMethod method_;
   std::vector<AD> zi_, zdi_;
 };
 
 // Records d(channel)/d(parameter) at every output.
 class SensitivityHooks : public SimulationHooks {
  public:
-  SensitivityHooks(const Model& m, std::vector<int> params, SensitivityResult& out, bool equilibrium)
-      : m_(m), params_(std::move(params)), out_(out), equilibrium_(equilibrium) {}
+  SensitivityHooks(const Model& m, std::vector<int> params, SensitivityResult& out, bool equilibrium,
+                   SensitivityMethod method)
+      : m_(m), params_(std::move(params)), out_(out), equilibrium_(equilibrium), method_(method) {}
 
   std::unique_ptr<MultibodyOde> makeOde(Data<double>& d, const SolverOptions& so) override {
-    auto ode = std::make_unique<SensitivityOde>(d, so, params_);
+    auto ode = std::make_unique<SensitivityOde>(d, so, params_, method_);
     ode_ = ode.get();
     return ode;
   }
@@ -210,6 +253,16 @@ class SensitivityHooks : public SimulationHooks {
     const char* ax[3] = {"x", "y", "z"};
     for (size_t b = 0; b < m_.bodies.size(); ++b)
       for (int i = 0; i < 3; ++i) add("pos." + m_.bodies[b].name + "." + ax[i], "m", a.c[b](i));
+    if (m_.vehicle.present) {
+      vehicleChannels(m_, a, add);
+      for (size_t k = 0; k < m_.forces.size(); ++k) {
+        if (m_.forces[k].kind != ForceElement::Kind::Tire) continue;
+        const std::string t = "tire." + m_.forces[k].name + ".";
+        add(t + "fx", "N", a.tires[k].fx);
+        add(t + "fy", "N", a.tires[k].fy);
+        add(t + "fz", "N", a.tires[k].fz);
+      }
+    }
     if (out_.names.empty()) {
       for (auto& [n, u] : names) {
         out_.names.push_back(n);
@@ -225,6 +278,7 @@ class SensitivityHooks : public SimulationHooks {
   std::vector<int> params_;
   SensitivityResult& out_;
   bool equilibrium_;
+  SensitivityMethod method_;
   bool first_ = true;
   SensitivityOde* ode_ = nullptr;
   std::vector<std::vector<double>> s0_;
@@ -253,13 +307,13 @@ std::vector<int> selectParameters(const Model& m, const std::vector<std::string>
 }
 
 SensitivityResult simulateWithSensitivities(const Model& m, const SimulationOptions& opt,
-                                            const std::vector<int>& params) {
+                                            const std::vector<int>& params, SensitivityMethod method) {
   if (params.empty()) throw InputError(m.file, "--params", "no parameters to differentiate with respect to");
   setDirections(params.size());
   SensitivityResult res;
   res.params = params;
   {
-    SensitivityHooks hooks(m, params, res, opt.start_in_equilibrium);
+    SensitivityHooks hooks(m, params, res, opt.start_in_equilibrium, method);
     res.simulation = simulate(m, opt, &hooks);
   }
   return res;

@@ -21,6 +21,15 @@ struct SensitivityResult {
   const std::vector<double>* find(size_t param_pos, const std::string& channel) const;
 };
 
+// How the sensitivity right-hand side differentiates the dynamics stage. Both use ADOL-C's
+// traceless vector mode on the same templated model code for positions, velocities and forces.
+//   ImplicitDynamics (default): z̈_i's derivatives from the implicit function theorem on Maggi's
+//     equations, dz̈_i = -M̂⁻¹ dG with G = Rᵀ (M z̈ - Q) differentiated by ADOL-C at the double
+//     z̈_i (no dense linear algebra in AD scalars; M̂'s factor reused from the double run).
+//   FullAD: ADOL-C through the whole evaluation, mass matrix and Cholesky solve included (for
+//     cross-checks; several times slower).
+enum class SensitivityMethod { ImplicitDynamics, FullAD };
+
 // Parameter indices from names ("all" or empty: every parameter). InputError on unknown names.
 std::vector<int> selectParameters(const Model& m, const std::vector<std::string>& names);
 
@@ -28,6 +37,7 @@ std::vector<int> selectParameters(const Model& m, const std::vector<std::string>
 // with respect to `params`. Runs that start from equilibrium get the equilibrium's own
 // sensitivities as initial values (implicit function theorem on the equilibrium equations).
 SensitivityResult simulateWithSensitivities(const Model& m, const SimulationOptions& opt,
-                                            const std::vector<int>& params);
+                                            const std::vector<int>& params,
+                                            SensitivityMethod method = SensitivityMethod::ImplicitDynamics);
 
 }  // namespace camber

@@ -181,7 +181,7 @@ namespace {
 // whole evaluation (mass matrix and Cholesky in AD scalars) and the implicit function theorem on
 // Maggi's equations with double solves (the default).
 TEST(Sensitivity, ImplicitDynamicsEqualsFullAD) {
-  const Maneuver man = coachManeuver("speed-bumps", 0.8, 1e-6);
+  const Maneuver man = coachManeuver("speed-bumps", 0.7, 1e-8);
   const Model m = applyManeuver(loadModel(coachFile()), man);
   const auto sel = selectParameters(m, {"l0_f", "c1_r", "k_f"});
   const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::ImplicitDynamics);

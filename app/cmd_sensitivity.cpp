@@ -53,12 +53,12 @@ void printRanking(const std::string& title, const std::vector<RankEntry>& rank) 
 void registerSensitivity(CLI::App& app) {
   auto* cmd = app.add_subcommand("sensitivity",
                                  "State sensitivities by direct differentiation (ADOL-C, CVODES) with the parameter ranking");
-  static std::string file, maneuver, params = "all", out;
+  static std::string file, maneuver, params = "design", out;
   static std::vector<std::string> sets;
   static double rtol = 0, atol = 0;
   cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--params", params, "all, or a comma-separated list of parameter names")->capture_default_str();
+  cmd->add_option("--params", params, "design (every parameter not marked \"design\": false), all, or a comma-separated list of names")->capture_default_str();
   cmd->add_option("--out", out, "Output folder (created if missing)")->required();
   cmd->add_option("--rtol", rtol, "Relative tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);
   cmd->add_option("--atol", atol, "Absolute tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);

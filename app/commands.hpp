@@ -10,6 +10,7 @@ void registerSimulate(CLI::App& app);
 void registerStudy(CLI::App& app);
 void registerEquilibrium(CLI::App& app);
 void registerSensitivity(CLI::App& app);
+void registerEvaluate(CLI::App& app);
 void registerTire(CLI::App& app);
 
 }  // namespace camber::app

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   camber::app::registerStudy(app);
   camber::app::registerEquilibrium(app);
   camber::app::registerSensitivity(app);
+  camber::app::registerEvaluate(app);
   camber::app::registerTire(app);
   try {
     app.parse(argc, argv);

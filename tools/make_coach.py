@@ -490,7 +490,8 @@ doc = {
     "description": "The loaded coach of Callejo, Garcia de Jalon, Luque, Alvarez (section 2, Table 1): 17,048 kg, 15 DOF. Two-half bodywork with a torsion spring, front double wishbones with air springs, dampers and a stabilizer bar, steering by a driven pitman arm, drag link, relay lever and two track rods, rigid rear axle on four links with four air springs, four dampers and a bar, dual rear wheels, six PAC2002 tires, PI cruise control. Written by tools/make_coach.py; estimates and checks in docs/coach.md.",
     "units": "SI",
     "gravity": [0, 0, -9.81],
-    "parameters": {n: {"value": v, "unit": u, "description": d} for n, v, u, d in PARAMS},
+    "parameters": {n: dict({"value": v, "unit": u, "description": d}, **({"design": False} if n == "v_target" else {}))
+                   for n, v, u, d in PARAMS},
     "bodies": [body_json(b) for b in bodywork + others],
     "joints": joints,
     "constraints": constraints,

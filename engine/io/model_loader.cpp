@@ -171,7 +171,7 @@ class Builder {
       ps.requireObject();
       for (auto it = ps.json().begin(); it != ps.json().end(); ++it) {
         const JsonIn p = ps[it.key()];
-        p.allowKeys({"value", "unit", "description", "lower", "upper"});
+        p.allowKeys({"value", "unit", "description", "lower", "upper", "design"});
         Parameter par;
         par.name = it.key();
         par.value = p["value"].number();
@@ -180,6 +180,7 @@ class Builder {
         par.lower = p.has("lower") ? p["lower"].number() : 0.5 * par.value;
         par.upper = p.has("upper") ? p["upper"].number() : 1.5 * par.value;
         if (par.lower > par.upper) std::swap(par.lower, par.upper);
+        par.design = p.has("design") ? p["design"].boolean() : true;
         m_.parameters.push_back(par);
       }
     }

@@ -32,6 +32,7 @@ struct Parameter {
   std::string name, unit, description;
   double value = 0.0;
   double lower = 0.0, upper = 0.0;  // bounds for normalisation and optimisation
+  bool design = true;               // a design parameter (chosen by default for sensitivities)
 };
 
 // A scalar function of time (drivers, applied loads). Its numeric data may be parameters.

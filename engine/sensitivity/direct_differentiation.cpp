@@ -261,6 +261,7 @@ class SensitivityHooks : public SimulationHooks {
         add(t + "fx", "N", a.tires[k].fx);
         add(t + "fy", "N", a.tires[k].fy);
         add(t + "fz", "N", a.tires[k].fz);
+        add(t + "grip", "-", a.tires[k].grip);
       }
     }
     if (out_.names.empty()) {
@@ -294,8 +295,11 @@ const std::vector<double>* SensitivityResult::find(size_t param_pos, const std::
 
 std::vector<int> selectParameters(const Model& m, const std::vector<std::string>& names) {
   std::vector<int> out;
-  if (names.empty() || (names.size() == 1 && names[0] == "all")) {
-    for (size_t i = 0; i < m.parameters.size(); ++i) out.push_back(static_cast<int>(i));
+  const bool all = names.size() == 1 && names[0] == "all";
+  if (names.empty() || all || (names.size() == 1 && names[0] == "design")) {
+    for (size_t i = 0; i < m.parameters.size(); ++i)
+      if (all || m.parameters[i].design) out.push_back(static_cast<int>(i));
+    if (out.empty()) throw InputError(m.file, "/parameters", "the model has no design parameters to differentiate with respect to");
     return out;
   }
   for (const std::string& n : names) {

@@ -30,7 +30,8 @@ struct SensitivityResult {
 //     cross-checks; several times slower).
 enum class SensitivityMethod { ImplicitDynamics, FullAD };
 
-// Parameter indices from names ("all" or empty: every parameter). InputError on unknown names.
+// Parameter indices from names: empty or "design": the design parameters (those not marked
+// "design": false in the model file); "all": every parameter. InputError on unknown names.
 std::vector<int> selectParameters(const Model& m, const std::vector<std::string>& names);
 
 // Simulate and integrate sensitivities of every coordinate (q, qd, qdd) and body position

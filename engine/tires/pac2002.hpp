@@ -396,4 +396,24 @@ TireForces<S> pac2002Forces(const TireProperties& p, const S& fz, const S& kappa
   return {fx, S(m * fy), fz, S(m * mx), my, S(m * mz)};
 }
 
+// Friction utilisation of a tire: the force point (Fx, Fy) on the friction ellipse of the
+// Magic Formula's peak coefficients at that load and camber,
+//   u = sqrt((Fx / (μx Fz'))² + (Fy / (μy Fz'))²),  Fz' = min(Fz, FZMAX),
+// 0 at free rolling, 1 at the peak force of pure slip (sliding beyond). 0 without load.
+template <class S>
+S frictionUtilisation(const TireProperties& p, const S& fz, const S& fx, const S& fy, const S& gamma,
+                      double mu_road_scale = 1.0, std::optional<TireSide> mounted_side = std::nullopt) {
+  using namespace pac2002_detail;
+  using std::sqrt;
+  if (value(fz) <= 0) return S(0.0);
+  const double m = (mounted_side && *mounted_side != p.TYRESIDE) ? -1.0 : 1.0;
+  const S g = clampTo(S(m * gamma), p.CAMMIN, p.CAMMAX);
+  const Load<S> l = loadTerms(p, fz);
+  Pac2002Coefficients<S> c;
+  longitudinalCoefficients(p, l, g, p.LMUX * mu_road_scale, c);
+  lateralCoefficients(p, l, g, p.LMUY * mu_road_scale, c);
+  const S ux = S(fx / (c.mux * l.fz)), uy = S(fy / (c.muy * l.fz));
+  return S(sqrt(S(ux * ux + uy * uy + 1e-24)));
+}
+
 }  // namespace camber

@@ -1,0 +1,87 @@
+// camber evaluate MODEL.json --maneuver M.json [--set NAME=VALUE ...] [--gradient] [--params ...]
+// The maneuver's objective and the grip and contact constraints as JSON, with exact gradients.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app/commands.hpp"
+#include "app/options.hpp"
+#include "engine/io/model_loader.hpp"
+#include "engine/optimization/objectives.hpp"
+
+namespace camber::app {
+
+namespace {
+
+nlohmann::json criterionJson(const Model& m, const Evaluation& ev, const Criterion& c, bool constraint) {
+  nlohmann::json j = {{"name", c.name}, {"value", c.value}, {"unit", c.unit}, {"description", c.description}};
+  if (constraint) j["max_over_samples"] = c.exact_max;
+  if (!ev.params.empty()) {
+    nlohmann::json g = nlohmann::json::object(), gn = nlohmann::json::object();
+    for (size_t k = 0; k < ev.params.size(); ++k) {
+      const Parameter& p = m.parameters[static_cast<size_t>(ev.params[k])];
+      g[p.name] = c.gradient[k];
+      gn[p.name] = c.gradient_normalised[k];
+    }
+    j["gradient"] = g;
+    j["gradient_unit"] = c.unit + " per unit of each parameter";
+    j["gradient_normalised"] = gn;
+    j["gradient_normalised_unit"] = c.unit + " per unit of the normalised parameter (eq. 14)";
+  }
+  return j;
+}
+
+std::vector<std::string> splitNames(const std::string& s) {
+  std::vector<std::string> out;
+  size_t a = 0;
+  while (true) {
+    const size_t b = s.find(',', a);
+    const std::string item = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
+    if (!item.empty()) out.push_back(item);
+    if (b == std::string::npos) return out;
+    a = b + 1;
+  }
+}
+
+}  // namespace
+
+void registerEvaluate(CLI::App& app) {
+  auto* cmd = app.add_subcommand("evaluate", "Objective of a maneuver and the grip/contact constraints (JSON), with --gradient their exact derivatives");
+  static std::string file, maneuver, params = "design";
+  static std::vector<std::string> sets;
+  static bool gradient = false;
+  static ObjectiveOptions oo;
+  cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON): step_steer (handling) or speed_bumps (comfort)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
+  cmd->add_flag("--gradient", gradient, "Also the derivatives with respect to the chosen parameters (direct differentiation)");
+  cmd->add_option("--params", params, "design, all, or a comma-separated list of names")->capture_default_str();
+  cmd->add_option("--grip-limit", oo.grip_limit, "Largest friction utilisation allowed [-]")->capture_default_str();
+  cmd->add_option("--min-load", oo.min_load, "Smallest tire vertical load allowed [N]")->capture_default_str();
+  cmd->add_option("--ks-rho", oo.ks_rho, "Kreisselmeier-Steinhauser aggregation parameter [-]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->callback([] {
+    const Maneuver man = loadManeuver(maneuver);
+    if (man.kind == Maneuver::Kind::Straight)
+      throw InputError(maneuver, "/type", "a straight run has no objective: use a step_steer or speed_bumps maneuver");
+    const Model m = applyManeuver(loadModel(file, parseSets(sets)), man);
+    const std::vector<int> sel = gradient ? selectParameters(m, splitNames(params)) : std::vector<int>{};
+    const Evaluation ev = evaluateManeuver(m, man, sel, oo);
+    nlohmann::json params_json = nlohmann::json::array();
+    for (int p : sel) {
+      const Parameter& q = m.parameters[static_cast<size_t>(p)];
+      params_json.push_back({{"name", q.name}, {"value", q.value}, {"unit", q.unit}, {"lower", q.lower}, {"upper", q.upper}});
+    }
+    const nlohmann::json out = {{"model", m.name},
+                                {"maneuver", man.name},
+                                {"objective", criterionJson(m, ev, ev.objective, false)},
+                                {"constraints", {criterionJson(m, ev, ev.grip, true), criterionJson(m, ev, ev.contact, true)}},
+                                {"ks_rho", oo.ks_rho},
+                                {"parameters", params_json},
+                                {"steps", ev.steps},
+                                {"wall_seconds", ev.wall_seconds}};
+    std::printf("%s\n", out.dump(1).c_str());
+  });
+}
+
+}  // namespace camber::app

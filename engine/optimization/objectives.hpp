@@ -1,0 +1,55 @@
+#pragma once
+// Objectives and constraints of the paper's section 4, with exact gradients from the state
+// sensitivities (never by finite differences):
+//   handling (eq. 10)  ψh = -∫_{t0}^{t1} a_y dt over the step steer's transient interval,
+//                      ∂ψh/∂b = -∫ ∂a_y/∂b dt (eq. 11);
+//   comfort (eq. 12)   ψc = sqrt(∫_0^T z̈² dt) over the bump run, z̈ the bodywork vertical
+//                      acceleration (vehicle.az), ∂ψc/∂b = (1/ψc) ∫ z̈ ∂z̈/∂b dt (eq. 13).
+// The integrals are trapezoidal sums over the output samples (the same rule for the value and
+// its gradient, so the gradient is the exact derivative of the computed value).
+// Constraints, feasible when ≤ 0, aggregated over all tires and samples by the
+// Kreisselmeier–Steinhauser function KS(g) = g_max + ln(Σ exp(ρ (g_i - g_max))) / ρ, a smooth
+// upper bound of max g_i (overshoot at most ln(N) / ρ):
+//   grip     g = u - u_limit, u the friction utilisation of each tire (tire.<name>.grip);
+//   contact  g = (F_min - Fz) / F_nominal, Fz each tire's vertical load.
+#include <string>
+#include <vector>
+
+#include "engine/maneuvers/maneuver.hpp"
+#include "engine/sensitivity/direct_differentiation.hpp"
+
+namespace camber {
+
+struct ObjectiveOptions {
+  double grip_limit = 0.8;   // largest allowed friction utilisation [-]
+  double min_load = 2000.0;  // smallest allowed tire vertical load [N]
+  double ks_rho = 200.0;     // KS aggregation parameter (larger: closer to the maximum)
+};
+
+struct Criterion {
+  std::string name, unit, description;
+  double value = 0.0;
+  double exact_max = 0.0;                    // constraints: the non-smooth maximum of g
+  std::vector<double> gradient;              // d value / d b_j, per chosen parameter
+  std::vector<double> gradient_normalised;   // d value / d b̃_j = (upper - lower) d value / d b_j
+};
+
+struct Evaluation {
+  std::string maneuver;
+  std::vector<int> params;
+  Criterion objective, grip, contact;
+  double wall_seconds = 0.0;
+  long steps = 0;
+};
+
+// Runs the maneuver on `model` (already adapted by applyManeuver) once, with sensitivities when
+// `params` is not empty, and evaluates its objective and the two constraints.
+Evaluation evaluateManeuver(const Model& model, const Maneuver& man, const std::vector<int>& params,
+                            const ObjectiveOptions& o = {});
+
+// The same from finished runs (for tests and for callers that already have the run):
+// sens may be null (no gradients).
+Evaluation evaluateRun(const Model& model, const Maneuver& man, const SimulationResult& run,
+                       const SensitivityResult* sens, const ObjectiveOptions& o = {});
+
+}  // namespace camber

@@ -12,6 +12,8 @@
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_loader.hpp"
 #include "engine/maneuvers/maneuver.hpp"
+#include "engine/optimization/objectives.hpp"
+#include "engine/sensitivity/ranking.hpp"
 
 namespace camber::app {
 
@@ -97,7 +99,7 @@ void printEquilibrium(const Model& m, const Maneuver& man, double max_hz) {
                   100.0 * md.body_share, md.motion.c_str());
 }
 
-void coachStudy(const std::string& model_file, const std::string& maneuver_dir) {
+void coachStudy(const std::string& model_file, const std::string& maneuver_dir, bool sensitivities) {
   const Model coach = loadModel(model_file);
   std::printf("== %s (%s)\n", coach.name.c_str(), model_file.c_str());
   for (const char* mf : {"step-steer.json", "speed-bumps.json"}) {
@@ -108,11 +110,15 @@ void coachStudy(const std::string& model_file, const std::string& maneuver_dir) 
       std::printf("-- static design\n");
       printEquilibrium(m, man, 20.0);
     }
-    const SimulationResult r = simulate(m, maneuverOptions(man));
+    SensitivityResult sens;
+    if (sensitivities) sens = simulateWithSensitivities(m, maneuverOptions(man), selectParameters(m, {}));
+    else sens.simulation = simulate(m, maneuverOptions(man));
+    const SimulationResult& r = sens.simulation;
     std::string tire;
     const double fzmin = minTireLoad(r, &tire);
-    std::printf("-- %s: %d DOF, %ld steps, %.2f s wall for %.2f s simulated (%.0fx real time), equilibrium in %d Newton iterations\n",
-                man.name.c_str(), r.info.dof(), r.stats.steps, r.wall_seconds, man.t_end,
+    const std::string with = sensitivities ? " with " + std::to_string(sens.params.size()) + " AD sensitivities" : "";
+    std::printf("-- %s: %d DOF, %ld steps, %.2f s wall for %.2f s simulated%s (%.1fx real time), equilibrium in %d Newton iterations\n",
+                man.name.c_str(), r.info.dof(), r.stats.steps, r.wall_seconds, man.t_end, with.c_str(),
                 man.t_end / r.wall_seconds, r.equilibrium_iterations);
     if (man.kind == Maneuver::Kind::StepSteer) {
       const double ay = meanOver(r, "vehicle.ay", man.t_end - 0.5, man.t_end);
@@ -128,6 +134,14 @@ void coachStudy(const std::string& model_file, const std::string& maneuver_dir) 
     }
     std::printf("   minimum tire load %.0f N (%s)\n", fzmin, tire.c_str());
     for (const std::string& ev : r.events) std::printf("   event: %s\n", ev.c_str());
+    if (!sensitivities) continue;
+    const Evaluation ev = evaluateRun(m, man, r, &sens);
+    std::printf("   %s objective %.5g %s (%s); grip constraint %.4f, contact constraint %.4f (feasible <= 0)\n",
+                ev.objective.name.c_str(), ev.objective.value, ev.objective.unit.c_str(), ev.objective.description.c_str(),
+                ev.grip.value, ev.contact.value);
+    printRanking("   ranking (paper Table 2): " + std::to_string(sens.params.size()) +
+                     " design parameters by maximum absolute position sensitivity, direct differentiation",
+                 rankParameters(m, sens));
   }
 }
 
@@ -183,11 +197,13 @@ void registerEquilibrium(CLI::App& app) {
 void registerStudy(CLI::App& app) {
   auto* cmd = app.add_subcommand("study", "Camber's main job: the coach through both maneuvers, then the benchmark table");
   static std::string coach = "models/coach/coach.json", maneuvers = "models/maneuvers", bench = "models/benchmarks";
+  static bool no_sens = false;
+  cmd->add_flag("--no-sensitivities", no_sens, "Skip the sensitivity analysis (ranking tables, objectives)");
   cmd->add_option("--coach", coach, "Vehicle model")->capture_default_str();
   cmd->add_option("--maneuvers", maneuvers, "Folder with step-steer.json and speed-bumps.json")->capture_default_str();
   cmd->add_option("--benchmarks", bench, "Folder with benchmark mechanisms (empty: skip)")->capture_default_str();
   cmd->callback([] {
-    if (!coach.empty()) coachStudy(coach, maneuvers);
+    if (!coach.empty()) coachStudy(coach, maneuvers, !no_sens);
     if (!bench.empty()) benchmarkStudy(bench);
   });
 }

@@ -2,6 +2,10 @@
 // Each headless subcommand registers itself on the CLI11 application. A command's callback
 // throws camber::InputError / NumericalError; main() prints them and exits non-zero.
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "engine/sensitivity/ranking.hpp"
 
 namespace camber::app {
 
@@ -12,5 +16,8 @@ void registerEquilibrium(CLI::App& app);
 void registerSensitivity(CLI::App& app);
 void registerEvaluate(CLI::App& app);
 void registerTire(CLI::App& app);
+
+// The ranking of the paper's Table 2 as a printed table (cmd_sensitivity.cpp).
+void printRanking(const std::string& title, const std::vector<RankEntry>& rank);
 
 }  // namespace camber::app

@@ -129,4 +129,52 @@ TEST(Cli, BadManeuverIsRejected) {
   EXPECT_NE(r.out.find("neg.json: /speed: speed must not be negative"), std::string::npos) << r.out;
 }
 
+// A short step steer of the coach (the steering ramp at 0.2 s, 2.2 s of steady running).
+std::string shortStepSteer(const std::string& dir) {
+  const std::string man = dir + "/short-steer.json";
+  std::ofstream(man) << R"({"name": "short step steer", "type": "step_steer", "speed": 22.22, "t_end": 2.4,
+    "dt_out": 0.02, "steering": {"t0": 0.2, "rate": 0.4, "amplitude": 0.08}, "transient": {"t0": 0.2, "t1": 1.2},
+    "integrator": {"rtol": 1e-5, "atol": 1e-6}})";
+  return man;
+}
+
+TEST(Cli, SensitivityWritesHistoriesAndRanking) {
+  const std::string dir = ::testing::TempDir() + "/sens_out";
+  const CliRun r = run("sensitivity " + std::string(CAMBER_SOURCE_DIR) + "/models/coach/coach.json --maneuver " +
+                       shortStepSteer(::testing::TempDir()) + " --params l0_f,k_stab_f,c1_f --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("l0_f"), std::string::npos) << r.out;
+  const nlohmann::json doc = nlohmann::json::parse(readFile(dir + "/ranking.json"));
+  ASSERT_EQ(doc["ranking"].size(), 3u);
+  EXPECT_EQ(doc["ranking"][0]["parameter"], "l0_f");  // the free length acts most, as in the paper
+  for (size_t i = 1; i < 3; ++i)
+    EXPECT_GE(doc["ranking"][i - 1]["max_abs_normalised_sensitivity"].get<double>(),
+              doc["ranking"][i]["max_abs_normalised_sensitivity"].get<double>());
+  EXPECT_EQ(doc["units"]["dq.chassis.z/dk_stab_f"], "m/(N m/rad)");
+  const std::string csv = readFile(dir + "/d_l0_f.csv");
+  EXPECT_EQ(csv.rfind("t,dq.", 0), 0u);
+  EXPECT_NE(csv.find("dvehicle.ay/dl0_f"), std::string::npos);
+  EXPECT_NE(readFile(dir + "/states.csv").find("vehicle.ay"), std::string::npos);
+}
+
+TEST(Cli, EvaluatePrintsObjectiveConstraintsAndGradients) {
+  const std::string coach = std::string(CAMBER_SOURCE_DIR) + "/models/coach/coach.json";
+  const std::string man = shortStepSteer(::testing::TempDir());
+  const CliRun plain = run("evaluate " + coach + " --maneuver " + man);
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  const nlohmann::json a = nlohmann::json::parse(plain.out);
+  EXPECT_EQ(a["objective"]["name"], "handling");
+  EXPECT_LT(a["objective"]["value"].get<double>(), 0.0);
+  EXPECT_FALSE(a["objective"].contains("gradient"));
+  const CliRun g = run("evaluate " + coach + " --maneuver " + man + " --gradient --params l0_f --set k_f=600000");
+  ASSERT_EQ(g.code, 0) << g.out;
+  const nlohmann::json b = nlohmann::json::parse(g.out);
+  const double raw = b["objective"]["gradient"]["l0_f"].get<double>();
+  EXPECT_NEAR(b["objective"]["gradient_normalised"]["l0_f"].get<double>(), raw * 0.2344, 1e-9 * std::abs(raw));
+  EXPECT_EQ(b["constraints"].size(), 2u);
+  const CliRun bad = run("evaluate " + coach + " --maneuver " + man + " --gradient --params nope");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("unknown parameter \"nope\""), std::string::npos) << bad.out;
+}
+
 }  // namespace

@@ -56,6 +56,7 @@ void registerSensitivity(CLI::App& app) {
   static std::string file, maneuver, params = "design", out;
   static std::vector<std::string> sets;
   static double rtol = 0, atol = 0;
+  static bool no_errcon = false;
   cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--params", params, "design (every parameter not marked \"design\": false), all, or a comma-separated list of names")->capture_default_str();
@@ -63,12 +64,15 @@ void registerSensitivity(CLI::App& app) {
   cmd->add_option("--rtol", rtol, "Relative tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);
   cmd->add_option("--atol", atol, "Absolute tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
+  cmd->add_flag("--no-sensitivity-error-control", no_errcon,
+                "Leave the sensitivities out of the integrator's error test (faster, accuracy not checked)");
   cmd->callback([] {
     const Maneuver man = loadManeuver(maneuver);
     const Model m = applyManeuver(loadModel(file, parseSets(sets)), man);
     SimulationOptions opt = maneuverOptions(man);
     if (rtol > 0) opt.integrator.rtol = rtol;
     if (atol > 0) opt.integrator.atol = atol;
+    opt.integrator.sensitivity_error_control = !no_errcon;
     const std::vector<int> sel = selectParameters(m, splitList(params));
     namespace fs = std::filesystem;
     std::error_code ec;
@@ -119,7 +123,8 @@ void registerSensitivity(CLI::App& app) {
     }
     const nlohmann::json doc = {{"model", m.name},
                                 {"maneuver", man.name},
-                                {"integrator", {{"rtol", opt.integrator.rtol}, {"atol", opt.integrator.atol}}},
+                                {"integrator", {{"rtol", opt.integrator.rtol}, {"atol", opt.integrator.atol},
+                                                {"sensitivity_error_control", opt.integrator.sensitivity_error_control}}},
                                 {"steps", r.simulation.stats.steps},
                                 {"wall_seconds", r.simulation.wall_seconds},
                                 {"ranking", table},

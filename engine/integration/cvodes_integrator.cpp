@@ -137,7 +137,7 @@ void CvodesIntegrator::enableSensitivities(int ns, const std::vector<std::vector
   std::vector<double> abstol(static_cast<size_t>(ns));
   for (int j = 0; j < ns; ++j) abstol[static_cast<size_t>(j)] = p.opt.atol / std::max(1e-300, std::abs(scale[static_cast<size_t>(j)]));
   p.check(CVodeSensSStolerances(p.mem, p.opt.rtol, abstol.data()), "CVodeSensSStolerances");
-  p.check(CVodeSetSensErrCon(p.mem, SUNTRUE), "CVodeSetSensErrCon");
+  p.check(CVodeSetSensErrCon(p.mem, p.opt.sensitivity_error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon");
 }
 
 void CvodesIntegrator::interpolateSensitivities(double t, std::vector<std::vector<double>>& s) const {

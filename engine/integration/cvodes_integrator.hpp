@@ -29,6 +29,11 @@ struct IntegratorOptions {
   double initial_step = 0.0; // 0: CVODES' estimate [s]
   long max_steps = 500000;   // internal steps between two outputs
   int max_order = 5;
+  // Forward sensitivities in the local error test (CVodeSetSensErrCon). On: their accuracy is
+  // controlled like the states'. Off: they ride on the states' step sequence (several times
+  // fewer steps where the sensitivity equations have kinks, e.g. damper knees; accuracy then
+  // follows from the states' steps and is not checked).
+  bool sensitivity_error_control = true;
 };
 
 struct IntegratorStats {

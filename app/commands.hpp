@@ -15,6 +15,7 @@ void registerStudy(CLI::App& app);
 void registerEquilibrium(CLI::App& app);
 void registerSensitivity(CLI::App& app);
 void registerEvaluate(CLI::App& app);
+void registerFdStudy(CLI::App& app);
 void registerTire(CLI::App& app);
 
 // The ranking of the paper's Table 2 as a printed table (cmd_sensitivity.cpp).

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   camber::app::registerEquilibrium(app);
   camber::app::registerSensitivity(app);
   camber::app::registerEvaluate(app);
+  camber::app::registerFdStudy(app);
   camber::app::registerTire(app);
   try {
     app.parse(argc, argv);

@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <cstdio>
 #include <exception>
 #include <functional>
 
@@ -89,5 +90,21 @@ inline const std::pair<const char*, Stage> kStages[] = {
     {"3-dependent-lu", Stage::DependentLu},               {"4-velocity", Stage::Velocity},
     {"5-bias-accelerations", Stage::Bias},                {"6-forces", Stage::Forces},
     {"7-dynamics", Stage::Dynamics}};
+
+// The main() of every benchmark program: Google Benchmark's flags, then `registerAll` (which may
+// throw: reported with the program's name), then the runs.
+inline int benchMain(int argc, char** argv, const char* program, const std::function<void()>& registerAll) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  try {
+    registerAll();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", program, e.what());
+    return 1;
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
 
 }  // namespace camber::bench

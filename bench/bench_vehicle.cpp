@@ -160,16 +160,4 @@ void registerAll() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  try {
-    registerAll();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_vehicle: %s\n", e.what());
-    return 1;
-  }
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
+int main(int argc, char** argv) { return camber::bench::benchMain(argc, argv, "bench_vehicle", registerAll); }

@@ -196,7 +196,6 @@ void tireForces(Data<S>& d, size_t k) {
   rep.fx = f.fx; rep.fy = f.fy; rep.fz = f.fz; rep.mx = f.mx; rep.my = f.my; rep.mz = f.mz;
   rep.kappa = sl.kappa;
   rep.alpha = sl.alpha;
-  rep.grip = frictionUtilisation<S>(tp, fz, f.fx, f.fy, g.gamma, d.model->road.mu, e.side);
   rep.contact = true;
 }
 

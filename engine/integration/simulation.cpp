@@ -103,7 +103,7 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
       const std::string p = "tire." + fe.name + ".";
       add(p + "fx", "N", t.fx); add(p + "fy", "N", t.fy); add(p + "fz", "N", t.fz);
       add(p + "mz", "N m", t.mz); add(p + "slip", "-", t.kappa); add(p + "alpha", "rad", t.alpha);
-      add(p + "camber", "rad", t.gamma); add(p + "grip", "-", t.grip);
+      add(p + "camber", "rad", t.gamma); add(p + "grip", "-", tireGrip(m, e, t));
       continue;
     }
     if (fe.kind == ForceElement::Kind::AppliedForce || fe.kind == ForceElement::Kind::AppliedTorque ||

@@ -9,6 +9,7 @@
 
 #include "engine/core/scalar.hpp"
 #include "engine/multibody/data.hpp"
+#include "engine/tires/pac2002.hpp"
 
 namespace camber {
 
@@ -18,6 +19,14 @@ Vec6<S> nodeAcceleration(const Data<S>& d, int n) {
   Vec6<S> A = d.A0[static_cast<size_t>(n)];
   for (int j : d.model->nodes[static_cast<size_t>(n)].path) A += d.b[static_cast<size_t>(j)] * d.zdd(j);
   return A;
+}
+
+// Friction utilisation of tire element k from its forces (output channel and grip constraint;
+// not needed by the equations of motion, so computed only when recorded).
+template <class S>
+S tireGrip(const Model& m, size_t k, const TireReport<S>& t) {
+  const ForceElement& e = m.forces[k];
+  return frictionUtilisation<S>(*e.tire, t.fz, t.fx, t.fy, t.gamma, m.road.mu, e.side);
 }
 
 // add(name, unit, value) for each channel, in a fixed order.

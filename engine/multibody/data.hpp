@@ -24,7 +24,6 @@ template <class S>
 struct TireReport {
   S fx = S(0), fy = S(0), fz = S(0), mx = S(0), my = S(0), mz = S(0);
   S kappa = S(0), alpha = S(0), gamma = S(0), depth = S(0);
-  S grip = S(0);  // friction utilisation (pac2002.hpp frictionUtilisation) [-]
   bool contact = false;
 };
 

@@ -261,7 +261,7 @@ class SensitivityHooks : public SimulationHooks {
         add(t + "fx", "N", a.tires[k].fx);
         add(t + "fy", "N", a.tires[k].fy);
         add(t + "fz", "N", a.tires[k].fz);
-        add(t + "grip", "-", a.tires[k].grip);
+        add(t + "grip", "-", tireGrip(m_, k, a.tires[k]));
       }
     }
     if (out_.names.empty()) {

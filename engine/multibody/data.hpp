@@ -63,6 +63,10 @@ struct Data {
   // instead of an LU in AD scalars, and the position problem takes its single AD correction
   // with it (see depSolve in semi_recursive.hxx).
   const Eigen::PartialPivLU<MatX<double>>* lu_value = nullptr;
+  // With lu_value: the double constraint Jacobian Φ_z at the same state. When no constraint
+  // depends on a parameter, the position stage then gets its derivatives without evaluating
+  // the constraints in AD first: dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_k dz_k).
+  const MatX<double>* phi_z_value = nullptr;
   int newton_iterations = 0;
 
   // Force stage: Cartesian forces per body [f; n_O] (moment about the ground origin), and

@@ -1,5 +1,6 @@
 #pragma once
 // Implementation of the semi-recursive stages (see semi_recursive.hpp for the notation).
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -248,6 +249,31 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   constexpr bool plain = std::is_same_v<S, double>;
   bool final_step = false;
   if constexpr (std::is_same_v<S, adtl::adouble>) {
+    const Model& m = *d.model;
+    const bool param_free = std::none_of(m.rows.begin(), m.rows.end(), [](const ConstraintRow& r) {
+      return r.kind == ConstraintRow::Kind::Distance && r.length.param >= 0;
+    });
+    if (d.lu_value && d.phi_z_value && param_free) {
+      // Converged values from the double evaluation; derivatives by the implicit function
+      // theorem with the double Jacobian (Φ has no explicit parameter dependence here).
+      const MatX<double>& J = *d.phi_z_value;
+      VecX<double> r(nr);
+      for (size_t j = 0; j < adtl::getNumDir(); ++j) {
+        for (Eigen::Index i = 0; i < nr; ++i) {
+          const Eigen::Index row = rows[static_cast<size_t>(i)];
+          double s = 0;
+          for (int k : d.part.indep) s += J(row, k) * d.z(k).getADValue(j);
+          for (int k : d.part.driven) s += J(row, k) * d.z(k).getADValue(j);
+          r(i) = s;
+        }
+        const VecX<double> dz = d.lu_value->solve(r);
+        for (Eigen::Index i = 0; i < nr; ++i) d.z(dep[static_cast<size_t>(i)]).setADValue(j, -dz(i));
+      }
+      positionKinematics(d);
+      evaluateConstraints(d, true);
+      d.newton_iterations = 0;
+      return;
+    }
     if (d.lu_value) {
       // The dependent values are converged already (the double evaluation at this state):
       // one correction with the double factorization gives dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b).

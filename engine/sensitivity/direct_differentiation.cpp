@@ -53,6 +53,7 @@ class SensitivityOde : public MultibodyOde {
       kinematics(t, y);  // converged dependent coordinates of the double model at (t, y)
       seed(s, seed_params);
       a_.lu_value = nullptr;
+      a_.phi_z_value = nullptr;
       evaluateMotion(a_, t, zi_.data(), zdi_.data());
     } else {
       evaluate(t, y);  // double: z̈_i and the Cholesky factor of M̂ at (t, y)
@@ -76,6 +77,7 @@ class SensitivityOde : public MultibodyOde {
     seed(ptr.data(), true);
     if (method_ == SensitivityMethod::FullAD) {
       a_.lu_value = nullptr;
+      a_.phi_z_value = nullptr;
       evaluateMotion(a_, t, zi_.data(), zdi_.data());
     } else implicitDynamics(t, static_cast<int>(params_.size()));
     return a_;
@@ -89,6 +91,7 @@ class SensitivityOde : public MultibodyOde {
   // dependent accelerations' derivatives then follow from the acceleration constraints.
   void implicitDynamics(double t, int ns) {
     a_.lu_value = &d_.lu_dep;  // all solves with Φ_d in double (depSolve)
+    a_.phi_z_value = &d_.phi_z;
     const auto& ind = d_.part.indep;
     for (size_t i = 0; i < ind.size(); ++i) {
       a_.z(ind[i]) = zi_[i];

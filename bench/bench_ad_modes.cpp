@@ -58,6 +58,21 @@ std::vector<double> indep(const Data<double>& d, bool rates) {
   return v;
 }
 
+// A traceless workspace at the setup's state, one direction per design parameter.
+Data<adtl::adouble> seededTraceless(const Setup& s) {
+  const size_t np = s.params.size();
+  adtl::setNumDir(np);
+  Data<adtl::adouble> a(s.model);
+  a.part = s.d.part;
+  for (Eigen::Index k = 0; k < s.d.z.size(); ++k) {
+    a.z(k) = s.d.z(k);
+    a.zd(k) = s.d.zd(k);
+  }
+  for (size_t j = 0; j < np; ++j) a.params[static_cast<size_t>(s.params[j])].setADValue(j, 1.0);
+  resolveConstants(a);
+  return a;
+}
+
 void benchDouble(benchmark::State& state) {
   Setup& s = setup();
   Data<double> d = s.d;
@@ -71,15 +86,7 @@ void benchDouble(benchmark::State& state) {
 void benchTraceless(benchmark::State& state) {
   Setup& s = setup();
   const size_t np = s.params.size();
-  adtl::setNumDir(np);
-  Data<adtl::adouble> a(s.model);
-  a.part = s.d.part;
-  for (Eigen::Index k = 0; k < s.d.z.size(); ++k) {
-    a.z(k) = s.d.z(k);
-    a.zd(k) = s.d.zd(k);
-  }
-  for (size_t j = 0; j < np; ++j) a.params[static_cast<size_t>(s.params[j])].setADValue(j, 1.0);
-  resolveConstants(a);
+  Data<adtl::adouble> a = seededTraceless(s);
   const auto zi = indep(s.d, false), zdi = indep(s.d, true);
   std::vector<adtl::adouble> azi(zi.begin(), zi.end()), azdi(zdi.begin(), zdi.end());
   for (auto _ : state) {
@@ -170,15 +177,7 @@ int main(int argc, char** argv) {
     // Both modes must give the same derivatives (else the timing compares different work).
     Setup& s = setup();
     const size_t np = s.params.size(), ni = s.d.part.indep.size();
-    adtl::setNumDir(np);
-    Data<adtl::adouble> a(s.model);
-    a.part = s.d.part;
-    for (Eigen::Index k = 0; k < s.d.z.size(); ++k) {
-      a.z(k) = s.d.z(k);
-      a.zd(k) = s.d.zd(k);
-    }
-    for (size_t j = 0; j < np; ++j) a.params[static_cast<size_t>(s.params[j])].setADValue(j, 1.0);
-    resolveConstants(a);
+    Data<adtl::adouble> a = seededTraceless(s);
     const auto zi = indep(s.d, false), zdi = indep(s.d, true);
     std::vector<adtl::adouble> azi(zi.begin(), zi.end()), azdi(zdi.begin(), zdi.end());
     evaluateMotion(a, 0.0, azi.data(), azdi.data());

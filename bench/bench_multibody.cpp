@@ -41,7 +41,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using camber::bench::Stage;
-using camber::bench::TimedOde;
 
 // Models must outlive the benchmarks that point at them (Data keeps a Model pointer).
 std::deque<camber::Model>& modelStore() {
@@ -162,38 +161,10 @@ void benchRhs(benchmark::State& state, const camber::Model* m) {
 }
 
 void benchRhsIntegrated(benchmark::State& state, const camber::Model* m, RunSpec run) {
-  double seconds = 0.0;
-  long calls = 0, newton = 0;
-  for (auto _ : state) {
-    camber::Data<double> d(*m);
-    try {
-      camber::assemble(d);
-      camber::MultibodyOde ode(d, camber::SolverOptions{});
-      TimedOde timed(ode, d);
-      camber::IntegratorOptions io;
-      io.rtol = run.rtol;
-      io.atol = run.atol;
-      std::vector<double> y, yacc(static_cast<size_t>(ode.size()));
-      ode.stateVector(y);
-      camber::CvodesIntegrator cv(timed, io);
-      cv.init(0.0, y.data(), run.t_end);
-      for (double t = 0.0; t < run.t_end - 1e-12;) {
-        t = cv.step();
-        cv.interpolate(t, yacc.data());
-        ode.kinematics(t, yacc.data());
-        ode.accept();
-      }
-      seconds += timed.seconds;
-      calls += timed.calls;
-      newton += timed.newton;
-    } catch (const std::exception& e) {
-      state.SkipWithError(e.what());
-      return;
-    }
-  }
-  state.counters["rhs_calls"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
-  state.counters["newton_avg"] = calls ? static_cast<double>(newton) / static_cast<double>(calls) : 0.0;
-  state.counters["us_per_rhs"] = calls ? 1e6 * seconds / static_cast<double>(calls) : 0.0;
+  camber::IntegratorOptions io;
+  io.rtol = run.rtol;
+  io.atol = run.atol;
+  camber::bench::benchRhsIntegrated(state, *m, [](camber::Data<double>& d) { camber::assemble(d); }, io, 0.0, run.t_end);
 }
 
 // A full simulation with the model's reference run.

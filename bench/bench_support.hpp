@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <vector>
 
 #include "engine/forces/force_elements.hpp"
 #include "engine/integration/simulation.hpp"
@@ -90,6 +91,42 @@ inline const std::pair<const char*, Stage> kStages[] = {
     {"3-dependent-lu", Stage::DependentLu},               {"4-velocity", Stage::Velocity},
     {"5-bias-accelerations", Stage::Bias},                {"6-forces", Stage::Forces},
     {"7-dynamics", Stage::Dynamics}};
+
+// The mean cost of the RHS calls CVODES makes while it integrates from the state `prepare`
+// leaves in a fresh workspace (the integration loop of camber::simulate without outputs):
+// counters rhs_calls, newton_avg (position-problem iterations per call), us_per_rhs.
+inline void benchRhsIntegrated(benchmark::State& state, const camber::Model& m, const Prepare& prepare,
+                               const camber::IntegratorOptions& io, double t0, double t_end) {
+  double seconds = 0.0;
+  long calls = 0, newton = 0;
+  for (auto _ : state) {
+    camber::Data<double> d(m);
+    try {
+      prepare(d);
+      camber::MultibodyOde ode(d, camber::SolverOptions{});
+      TimedOde timed(ode, d);
+      std::vector<double> y, yacc(static_cast<size_t>(ode.size()));
+      ode.stateVector(y);
+      camber::CvodesIntegrator cv(timed, io);
+      cv.init(t0, y.data(), t_end);
+      for (double t = t0; t < t_end - 1e-12;) {
+        t = cv.step();
+        cv.interpolate(t, yacc.data());
+        ode.kinematics(t, yacc.data());
+        ode.accept();
+      }
+      seconds += timed.seconds;
+      calls += timed.calls;
+      newton += timed.newton;
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return;
+    }
+  }
+  state.counters["rhs_calls"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
+  state.counters["newton_avg"] = calls ? static_cast<double>(newton) / static_cast<double>(calls) : 0.0;
+  state.counters["us_per_rhs"] = calls ? 1e6 * seconds / static_cast<double>(calls) : 0.0;
+}
 
 // The main() of every benchmark program: Google Benchmark's flags, then `registerAll` (which may
 // throw: reported with the program's name), then the runs.

@@ -77,35 +77,8 @@ void benchRhs(benchmark::State& state, const Case* c) {
 
 void benchRhsIntegrated(benchmark::State& state, const Case* c) {
   const camber::SimulationOptions o = camber::maneuverOptions(c->maneuver);
-  double seconds = 0.0;
-  long calls = 0, newton = 0;
-  for (auto _ : state) {
-    camber::Data<double> d(c->model);
-    try {
-      startState(d, c->maneuver);
-      camber::MultibodyOde ode(d, o.solver);
-      camber::bench::TimedOde timed(ode, d);
-      std::vector<double> y, yacc(static_cast<size_t>(ode.size()));
-      ode.stateVector(y);
-      camber::CvodesIntegrator cv(timed, o.integrator);
-      cv.init(o.t_start, y.data(), o.t_end);
-      for (double t = o.t_start; t < o.t_end - 1e-12;) {
-        t = cv.step();
-        cv.interpolate(t, yacc.data());
-        ode.kinematics(t, yacc.data());
-        ode.accept();
-      }
-      seconds += timed.seconds;
-      calls += timed.calls;
-      newton += timed.newton;
-    } catch (const std::exception& e) {
-      state.SkipWithError(e.what());
-      return;
-    }
-  }
-  state.counters["rhs_calls"] = static_cast<double>(calls) / static_cast<double>(state.iterations());
-  state.counters["newton_avg"] = calls ? static_cast<double>(newton) / static_cast<double>(calls) : 0.0;
-  state.counters["us_per_rhs"] = calls ? 1e6 * seconds / static_cast<double>(calls) : 0.0;
+  camber::bench::benchRhsIntegrated(state, c->model, [c](camber::Data<double>& d) { startState(d, c->maneuver); },
+                                    o.integrator, o.t_start, o.t_end);
 }
 
 void benchSim(benchmark::State& state, const Case* c) {

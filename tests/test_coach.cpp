@@ -60,6 +60,16 @@ double maxAbsOver(const SimulationResult& r, const std::string& ch, double t0, d
   return m;
 }
 
+// Steady straight running of the coach (as every maneuver starts).
+Data<double> steadyRunning(const Model& m, double speed) {
+  Data<double> d(m);
+  assemble(d);
+  EquilibriumOptions eo;
+  eo.speed = speed;
+  solveEquilibrium(d, eo);
+  return d;
+}
+
 std::vector<std::string> tireNames() {
   std::vector<std::string> n;
   for (const ForceElement& e : coach().forces)
@@ -84,13 +94,8 @@ TEST(Coach, HasTheDocumentedDegreesOfFreedom) {
 // Static equilibrium at speed: the tire loads carry the weight, the axle split is the chosen
 // 6.3 t / 10.7 t within 2 %, and the air springs sit at their loaded (reference) lengths.
 TEST(Coach, EquilibriumAxleLoadsAndSpringLengths) {
-  const Maneuver man = loadManeuver(maneuverPath("step-steer"));
-  const Model m = applyManeuver(coach(), man);
-  Data<double> d(m);
-  assemble(d);
-  EquilibriumOptions eo;
-  eo.speed = man.speed;
-  solveEquilibrium(d, eo);
+  const Model m = applyManeuver(coach(), loadManeuver(maneuverPath("step-steer")));
+  Data<double> d = steadyRunning(m, loadManeuver(maneuverPath("step-steer")).speed);
   double front = 0, rear = 0, mass = 0;
   for (const Body& b : m.bodies) mass += b.mass.value;
   for (size_t k = 0; k < m.forces.size(); ++k) {
@@ -118,13 +123,8 @@ TEST(Coach, EquilibriumAxleLoadsAndSpringLengths) {
 // Ride modes of the linearized coach in steady running: body modes 1.0-1.8 Hz, wheel hop
 // 8-14 Hz (coach-data.md sanity targets), all modes damped.
 TEST(Coach, RideAndWheelHopFrequencies) {
-  const Maneuver man = loadManeuver(maneuverPath("speed-bumps"));
-  const Model m = applyManeuver(coach(), man);
-  Data<double> d(m);
-  assemble(d);
-  EquilibriumOptions eo;
-  eo.speed = man.speed;
-  solveEquilibrium(d, eo);
+  const Model m = applyManeuver(coach(), loadManeuver(maneuverPath("speed-bumps")));
+  Data<double> d = steadyRunning(m, loadManeuver(maneuverPath("speed-bumps")).speed);
   const std::vector<LinearMode> modes = linearModes(d, SolverOptions{});
   bool body_bounce = false, hop = false;
   for (const LinearMode& md : modes) {

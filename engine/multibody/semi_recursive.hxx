@@ -424,6 +424,19 @@ Mat6<S> bodyInertia(const S& mass, const Vec3<S>& c, const Mat3<S>& JG) {
   return M;
 }
 
+// Velocity terms of body i about the ground origin, h = [m ω×v_G; c × (m ω×v_G) + ω × J_G ω]
+// (the inertia forces at zero acceleration besides M A0).
+template <class S>
+Vec6<S> velocityTerms(const Data<S>& d, size_t i) {
+  const size_t k = static_cast<size_t>(d.model->bodies[i].node);
+  const Vec3<S> w = d.Z[k].template tail<3>();
+  const Vec3<S> vG = d.Z[k].template head<3>() + w.cross(d.c[i]);
+  const Vec3<S> fi = d.mass[i] * w.cross(vG);
+  Vec6<S> h;
+  h << fi, d.c[i].cross(fi) + w.cross(d.J[i] * w);
+  return h;
+}
+
 template <class S>
 void solveDynamics(Data<S>& d) {
   const Model& m = *d.model;
@@ -439,11 +452,7 @@ void solveDynamics(Data<S>& d) {
     if (nd < 0) continue;
     const size_t k = static_cast<size_t>(nd);
     const Mat6<S> Mb = bodyInertia(d.mass[i], d.c[i], d.J[i]);
-    const Vec3<S> w = d.Z[k].template tail<3>();
-    const Vec3<S> vG = d.Z[k].template head<3>() + w.cross(d.c[i]);
-    const Vec3<S> fi = d.mass[i] * w.cross(vG);
-    Vec6<S> h;
-    h << fi, d.c[i].cross(fi) + w.cross(d.J[i] * w);
+    const Vec6<S> h = velocityTerms(d, i);
     d.Mbar[k] += Mb;
     d.Fbar[k] += d.F[i] - h - Mb * d.A0[k];
   }
@@ -552,11 +561,7 @@ VecX<S> maggiResidual(Data<S>& d) {
     if (nd < 0) continue;
     const size_t k = static_cast<size_t>(nd);
     const Mat6<S> Mb = bodyInertia(d.mass[i], d.c[i], d.J[i]);
-    const Vec3<S> w = d.Z[k].template tail<3>();
-    const Vec3<S> vG = d.Z[k].template head<3>() + w.cross(d.c[i]);
-    const Vec3<S> fi = d.mass[i] * w.cross(vG);
-    Vec6<S> h;
-    h << fi, d.c[i].cross(fi) + w.cross(d.J[i] * w);
+    const Vec6<S> h = velocityTerms(d, i);
     d.Fbar[k] += Mb * A[k] + h - d.F[i];
   }
   for (size_t kk = n; kk-- > 0;) {

@@ -30,18 +30,6 @@ nlohmann::json criterionJson(const Model& m, const Evaluation& ev, const Criteri
   return j;
 }
 
-std::vector<std::string> splitNames(const std::string& s) {
-  std::vector<std::string> out;
-  size_t a = 0;
-  while (true) {
-    const size_t b = s.find(',', a);
-    const std::string item = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
-    if (!item.empty()) out.push_back(item);
-    if (b == std::string::npos) return out;
-    a = b + 1;
-  }
-}
-
 }  // namespace
 
 void registerEvaluate(CLI::App& app) {
@@ -65,7 +53,7 @@ void registerEvaluate(CLI::App& app) {
     if (man.kind == Maneuver::Kind::Straight)
       throw InputError(maneuver, "/type", "a straight run has no objective: use a step_steer or speed_bumps maneuver");
     const Model m = applyManeuver(loadModel(file, parseSets(sets)), man);
-    const std::vector<int> sel = gradient ? selectParameters(m, splitNames(params)) : std::vector<int>{};
+    const std::vector<int> sel = gradient ? selectParameters(m, splitCommaList(params)) : std::vector<int>{};
     const Evaluation ev = evaluateManeuver(m, man, sel, oo);
     nlohmann::json params_json = nlohmann::json::array();
     for (int p : sel) {

@@ -21,7 +21,6 @@
 #include <limits>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include "app/commands.hpp"
 #include "app/options.hpp"
@@ -35,18 +34,9 @@ namespace camber::app {
 
 namespace {
 
-std::vector<std::string> splitNames(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 std::vector<double> parseSteps(const std::string& s) {
   std::vector<double> out;
-  for (const std::string& item : splitNames(s)) {
+  for (const std::string& item : splitCommaList(s)) {
     double v = 0;
     try {
       size_t used = 0;
@@ -162,9 +152,9 @@ void registerFdStudy(CLI::App& app) {
     if (steps_s.empty())
       for (int e = 1; e <= 12; ++e) steps.push_back(std::pow(10.0, -e));
     else steps = parseSteps(steps_s);
-    const std::vector<std::string> chans = splitNames(channels);
+    const std::vector<std::string> chans = splitCommaList(channels);
     if (chans.empty()) throw InputError("", "--channel", "no channel given");
-    const std::vector<std::string> names = splitNames(params);
+    const std::vector<std::string> names = splitCommaList(params);
     if (names.empty()) throw InputError("", "--params", "no parameter given");
 
     Maneuver man = loadManeuver(maneuver);

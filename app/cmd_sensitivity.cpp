@@ -19,19 +19,6 @@ namespace camber::app {
 
 namespace {
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  size_t a = 0;
-  while (a <= s.size()) {
-    const size_t b = s.find(',', a);
-    const std::string item = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
-    if (!item.empty()) out.push_back(item);
-    if (b == std::string::npos) break;
-    a = b + 1;
-  }
-  return out;
-}
-
 // "N/m" -> "m/(N/m)": the unit of d(channel)/d(parameter).
 std::string ratioUnit(const std::string& num, const std::string& den) {
   if (den.empty() || den == "-") return num;
@@ -73,7 +60,7 @@ void registerSensitivity(CLI::App& app) {
     if (rtol > 0) opt.integrator.rtol = rtol;
     if (atol > 0) opt.integrator.atol = atol;
     opt.integrator.sensitivity_error_control = !no_errcon;
-    const std::vector<int> sel = selectParameters(m, splitList(params));
+    const std::vector<int> sel = selectParameters(m, splitCommaList(params));
     namespace fs = std::filesystem;
     std::error_code ec;
     fs::create_directories(out, ec);

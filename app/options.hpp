@@ -8,6 +8,19 @@
 
 namespace camber::app {
 
+// "a,b,,c" -> {"a", "b", "c"} (empty items dropped), for --params, --channel, --steps.
+inline std::vector<std::string> splitCommaList(const std::string& s) {
+  std::vector<std::string> out;
+  size_t a = 0;
+  while (true) {
+    const size_t b = s.find(',', a);
+    std::string item = s.substr(a, b == std::string::npos ? std::string::npos : b - a);
+    if (!item.empty()) out.push_back(std::move(item));
+    if (b == std::string::npos) return out;
+    a = b + 1;
+  }
+}
+
 // "NAME=VALUE" pairs (SI values) for --set.
 inline std::map<std::string, double> parseSets(const std::vector<std::string>& sets) {
   std::map<std::string, double> out;

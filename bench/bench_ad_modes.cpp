@@ -130,6 +130,18 @@ void recordTape(Setup& s, short tag, std::vector<double>& x, int& m) {
   m = static_cast<int>(ni);
 }
 
+// Seed matrix of the tape's n independents (z_i, ż_i, all parameters) for one direction per
+// design parameter (myalloc2; the caller frees it).
+double** parameterSeeds(const Setup& s, int n) {
+  const int p = static_cast<int>(s.params.size());
+  const size_t ni = s.d.part.indep.size();
+  double** X = myalloc2(n, p);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < p; ++j) X[i][j] = 0.0;
+  for (int j = 0; j < p; ++j) X[2 * ni + static_cast<size_t>(s.params[static_cast<size_t>(j)])][j] = 1.0;
+  return X;
+}
+
 void benchTapeRecord(benchmark::State& state) {
   Setup& s = setup();
   std::vector<double> x;
@@ -144,12 +156,8 @@ void benchTapeForward(benchmark::State& state) {
   recordTape(s, 2, x, m);
   const int n = static_cast<int>(x.size());
   const int p = static_cast<int>(s.params.size());
-  const size_t ni = s.d.part.indep.size();
-  double** X = myalloc2(n, p);
+  double** X = parameterSeeds(s, n);
   double** Y = myalloc2(m, p);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < p; ++j) X[i][j] = 0.0;
-  for (int j = 0; j < p; ++j) X[2 * ni + static_cast<size_t>(s.params[static_cast<size_t>(j)])][j] = 1.0;
   std::vector<double> y(static_cast<size_t>(m));
   int rc = 0;
   for (auto _ : state) {
@@ -176,7 +184,7 @@ int main(int argc, char** argv) {
   {
     // Both modes must give the same derivatives (else the timing compares different work).
     Setup& s = setup();
-    const size_t np = s.params.size(), ni = s.d.part.indep.size();
+    const size_t np = s.params.size();
     Data<adtl::adouble> a = seededTraceless(s);
     const auto zi = indep(s.d, false), zdi = indep(s.d, true);
     std::vector<adtl::adouble> azi(zi.begin(), zi.end()), azdi(zdi.begin(), zdi.end());
@@ -185,11 +193,8 @@ int main(int argc, char** argv) {
     int m = 0;
     recordTape(s, 3, x, m);
     const int n = static_cast<int>(x.size()), p = static_cast<int>(np);
-    double** X = myalloc2(n, p);
+    double** X = parameterSeeds(s, n);
     double** Y = myalloc2(m, p);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < p; ++j) X[i][j] = 0.0;
-    for (int j = 0; j < p; ++j) X[2 * ni + static_cast<size_t>(s.params[static_cast<size_t>(j)])][j] = 1.0;
     std::vector<double> y(static_cast<size_t>(m));
     fov_forward(3, m, n, p, x.data(), X, y.data(), Y);
     double worst = 0, scale = 0;

@@ -174,29 +174,9 @@ void benchSim(benchmark::State& state, const camber::Model* m, RunSpec run) {
   opt.dt_out = run.dt_out;
   opt.integrator.rtol = run.rtol;
   opt.integrator.atol = run.atol;
-  camber::SimulationResult res;
-  double wall = 0.0;
-  for (auto _ : state) {
-    const auto w0 = std::chrono::steady_clock::now();
-    try {
-      res = camber::simulate(*m, opt);
-    } catch (const std::exception& e) {
-      state.SkipWithError(e.what());
-      return;
-    }
-    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    benchmark::DoNotOptimize(res.channels.data());
-  }
-  const double n = static_cast<double>(state.iterations());
-  const double simulated = opt.t_end - opt.t_start;
-  state.counters["steps"] = static_cast<double>(res.stats.steps);
-  // rhs_evals: the engine's count (MultibodyOde::evaluations(), which also counts the full
-  // evaluations made for output samples); cv_rhs: CVODES' own count of RHS calls (including those
-  // of its difference-quotient Jacobians).
-  state.counters["rhs_evals"] = static_cast<double>(res.rhs_evaluations);
+  const camber::SimulationResult res = camber::bench::benchSimulate(state, *m, opt);
+  // cv_rhs: CVODES' own count of RHS calls (including those of its difference-quotient Jacobians).
   state.counters["cv_rhs"] = static_cast<double>(res.stats.rhs_evals);
-  state.counters["sim_s"] = simulated;
-  state.counters["x_realtime"] = simulated * n / wall;
   state.counters["repart"] = static_cast<double>(res.repartitions);
 }
 

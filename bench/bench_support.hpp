@@ -128,6 +128,32 @@ inline void benchRhsIntegrated(benchmark::State& state, const camber::Model& m, 
   state.counters["us_per_rhs"] = calls ? 1e6 * seconds / static_cast<double>(calls) : 0.0;
 }
 
+// A full camber::simulate() per iteration, timed; the last result is returned for the caller's
+// counters, which always get steps, rhs_evals (engine count, output evaluations included),
+// sim_s and x_realtime (simulated seconds per wall second).
+inline camber::SimulationResult benchSimulate(benchmark::State& state, const camber::Model& m,
+                                              const camber::SimulationOptions& opt) {
+  camber::SimulationResult res;
+  double wall = 0.0;
+  for (auto _ : state) {
+    const auto w0 = std::chrono::steady_clock::now();
+    try {
+      res = camber::simulate(m, opt);
+    } catch (const std::exception& e) {
+      state.SkipWithError(e.what());
+      return res;
+    }
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    benchmark::DoNotOptimize(res.channels.data());
+  }
+  const double simulated = opt.t_end - opt.t_start;
+  state.counters["steps"] = static_cast<double>(res.stats.steps);
+  state.counters["rhs_evals"] = static_cast<double>(res.rhs_evaluations);
+  state.counters["sim_s"] = simulated;
+  state.counters["x_realtime"] = simulated * static_cast<double>(state.iterations()) / wall;
+  return res;
+}
+
 // The main() of every benchmark program: Google Benchmark's flags, then `registerAll` (which may
 // throw: reported with the program's name), then the runs.
 inline int benchMain(int argc, char** argv, const char* program, const std::function<void()>& registerAll) {

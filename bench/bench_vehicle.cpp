@@ -83,26 +83,8 @@ void benchRhsIntegrated(benchmark::State& state, const Case* c) {
 
 void benchSim(benchmark::State& state, const Case* c) {
   const camber::SimulationOptions o = camber::maneuverOptions(c->maneuver);
-  camber::SimulationResult res;
-  double wall = 0.0;
-  for (auto _ : state) {
-    const auto w0 = std::chrono::steady_clock::now();
-    try {
-      res = camber::simulate(c->model, o);
-    } catch (const std::exception& e) {
-      state.SkipWithError(e.what());
-      return;
-    }
-    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-    benchmark::DoNotOptimize(res.channels.data());
-  }
-  const double n = static_cast<double>(state.iterations());
-  const double simulated = o.t_end - o.t_start;
-  state.counters["steps"] = static_cast<double>(res.stats.steps);
-  state.counters["rhs_evals"] = static_cast<double>(res.rhs_evaluations);
+  const camber::SimulationResult res = camber::bench::benchSimulate(state, c->model, o);
   state.counters["jac_evals"] = static_cast<double>(res.stats.jac_evals);
-  state.counters["sim_s"] = simulated;
-  state.counters["x_realtime"] = simulated * n / wall;
 }
 
 void registerAll() {

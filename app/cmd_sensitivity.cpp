@@ -113,13 +113,20 @@ void registerSensitivity(CLI::App& app) {
                                 {"integrator", {{"rtol", opt.integrator.rtol}, {"atol", opt.integrator.atol},
                                                 {"sensitivity_error_control", opt.integrator.sensitivity_error_control}}},
                                 {"steps", r.simulation.stats.steps},
+                                {"sensitivity_rhs_evaluations", r.simulation.stats.sens_rhs_evals},
                                 {"wall_seconds", r.simulation.wall_seconds},
                                 {"ranking", table},
                                 {"units", units}};
     writeFileAtomically((fs::path(out) / "ranking.json").string(), [&](std::ostream& os) { os << doc.dump(1) << "\n"; });
     printRanking(m.name + ", " + man.name + ": parameters by maximum absolute position sensitivity", rank);
+    const IntegratorStats& st = r.simulation.stats;
+    std::printf("integrator: %ld steps (%ld error-test failures, %ld of them in the sensitivities), %ld Newton "
+                "iterations, %ld right-hand sides, %ld Jacobians, %ld sensitivity right-hand sides (all %zu "
+                "directions each), %ld sensitivity corrector iterations\n",
+                st.steps, st.error_test_fails, st.sens_error_test_fails, st.newton_iters, st.rhs_evals, st.jac_evals,
+                st.sens_rhs_evals, sel.size(), st.sens_newton_iters);
     std::printf("%zu parameters, %ld steps, %.2f s wall; wrote %s/{states.csv, d_<parameter>.csv, ranking.json}\n",
-                sel.size(), r.simulation.stats.steps, r.simulation.wall_seconds, out.c_str());
+                sel.size(), st.steps, r.simulation.wall_seconds, out.c_str());
   });
 }
 

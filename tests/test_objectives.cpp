@@ -56,8 +56,11 @@ TEST(Objectives, ComfortGradientMatchesFiniteDifferences) {
   // 1e-4, 1e-3, 1e-2 scatter by 15 %, 0.6 %, 0.1 % around the AD value (integrator noise
   // amplified by the KS aggregate), so the largest step and 2e-3 are used for them.
   checkGradients(man, {"c1_f"}, 1e-2, 2e-4, 2e-3);
-  // The air spring's free length acts strongly (truncation error 1 % at a 1e-2 step).
-  checkGradients(man, {"l0_r"}, 1e-3, 2e-4, 2e-4);
+  // The air spring's free length acts strongly (truncation error 1 % at a 1e-2 step). With the
+  // dampers' C2 knee blend the central differences of the grip aggregate scatter by 6e-4, 4e-4
+  // and 1e-4 around the AD value at relative steps 3e-4, 1e-3, 3e-3 (rtol 1e-9), so the
+  // constraints are compared to 1e-3.
+  checkGradients(man, {"l0_r"}, 1e-3, 2e-4, 1e-3);
 }
 
 // Objective values: ψh is minus the area under a_y in the transient window, so it is negative

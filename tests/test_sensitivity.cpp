@@ -163,12 +163,13 @@ TEST(Sensitivity, CoachStepSteerRollMatchesFiniteDifferences) {
   coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"q.chassis.roll", "vehicle.roll"}, 1e-3, 1e-5);
 }
 
-// Accelerations: the central difference of d(a_y)/dk_stab_f is limited by integrator noise
-// (relative error 1.2e-3, 1.2e-4, 3.2e-5 at relative steps 1e-4, 1e-3, 1e-2 with rtol 1e-9), so
-// the comparison uses the largest step and 4 digits; ImplicitDynamicsEqualsFullAD checks the
-// AD accelerations to rounding.
+// Accelerations: the central difference of d(a_y)/dk_stab_f is limited by truncation at large
+// steps and by integrator noise at small ones (relative error 1.7e-3, 2.0e-4, 1.9e-5, 1.8e-5 at
+// relative steps 3e-2, 1e-2, 3e-3, 1e-3 with rtol 1e-9: `camber fd-study ... --params k_stab_f
+// --channel vehicle.ay --t-end 1.6 --rtol 1e-9 --atol 1e-11`), so the comparison takes 3e-3 and
+// 4 digits; ImplicitDynamicsEqualsFullAD checks the AD accelerations to rounding.
 TEST(Sensitivity, CoachStepSteerLateralAccelerationMatchesFiniteDifferences) {
-  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"vehicle.ay"}, 1e-2, 1e-4);
+  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"vehicle.ay"}, 3e-3, 1e-4);
 }
 
 }  // namespace

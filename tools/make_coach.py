@@ -90,7 +90,10 @@ PARAMS = [
     ("k_stab_r", 200000, "N m/rad", "Table 1 #18: rear stabilizer bar, angular stiffness between the two bar ends (printed 'N/rad')"),
     ("k_torsion", 300000, "N m/rad", "Table 1 #19: bodywork torsion stiffness, revolute joint about X between the two bodywork halves (printed 'N/rad')"),
     ("v_target", 16.7, "m/s", "not a design parameter: cruise controller target speed (60 km/h); maneuvers replace it"),
+    ("knee_band", 0.005, "m/s", "not a design parameter: half-width of the C2 blend at each damper breakpoint (v22, 0, v11); "
+     "changes the force by at most 0.071 band |slope change| (3.5 N) and only within the bands; 0 gives the paper's sharp knees"),
 ]
+NOT_DESIGN = ("v_target", "knee_band")
 P = {n: v for n, v, _, _ in PARAMS}
 
 # ---------------------------------------------------------------------------------------------
@@ -440,7 +443,7 @@ for s in ("l", "r"):
 # Forces
 # ---------------------------------------------------------------------------------------------
 def knee(axle):
-    return {k: f"${k}_{axle}" for k in ("c1", "c2", "c3", "c4", "v11", "v22")}
+    return dict({k: f"${k}_{axle}" for k in ("c1", "c2", "c3", "c4", "v11", "v22")}, smoothing="$knee_band")
 
 forces = []
 for s in ("l", "r"):
@@ -490,7 +493,7 @@ doc = {
     "description": "The loaded coach of Callejo, Garcia de Jalon, Luque, Alvarez (section 2, Table 1): 17,048 kg, 15 DOF. Two-half bodywork with a torsion spring, front double wishbones with air springs, dampers and a stabilizer bar, steering by a driven pitman arm, drag link, relay lever and two track rods, rigid rear axle on four links with four air springs, four dampers and a bar, dual rear wheels, six PAC2002 tires, PI cruise control. Written by tools/make_coach.py; estimates and checks in docs/coach.md.",
     "units": "SI",
     "gravity": [0, 0, -9.81],
-    "parameters": {n: dict({"value": v, "unit": u, "description": d}, **({"design": False} if n == "v_target" else {}))
+    "parameters": {n: dict({"value": v, "unit": u, "description": d}, **({"design": False} if n in NOT_DESIGN else {}))
                    for n, v, u, d in PARAMS},
     "bodies": [body_json(b) for b in bodywork + others],
     "joints": joints,

@@ -2,6 +2,7 @@
 // Force stage: gravity and the model's force elements, as Cartesian body forces
 // F_b = [f; n_O] (force, moment about the ground origin; a force f at point P adds [f; P × f])
 // and generalized forces on joint coordinates. Templated on the scalar.
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/scalar.hpp"
@@ -35,17 +36,33 @@ S piecewiseLinear(const std::vector<double>& x, const std::vector<double>& y, co
 }
 
 // The paper's damper (Fig. 2b): tension force, slopes c1/c2 in rebound (v > 0) with the knee at
-// v11 > 0, c3/c4 in compression (v < 0) with the knee at v22 < 0. The branch is chosen on the
-// value of v, so AD derivatives are the one-sided ones of the active segment.
+// v11 > 0, c3/c4 in compression (v < 0) with the knee at v22 < 0.
+// Sharp knees (smoothing 0): the branch is chosen on the value of v, so AD derivatives are the
+// one-sided ones of the active segment. With a smoothing band ε > 0 each of the three
+// breakpoints v_k (v22, 0, v11; force F_k, slopes c_l left and c_r right) is blended over
+// |v - v_k| < ε as F = F_k + (v - v_k)(c_l + (c_r - c_l) σ((v - v_k)/ε)), σ the quintic
+// smoothstep on [-1, 1] (σ' = σ'' = 0 at ±1): the curve passes through every F_k (F(0) = 0),
+// equals the sharp one outside the bands and is twice continuously differentiable. ε is
+// narrowed to half the smaller knee velocity so the bands never overlap.
 template <class S>
 S kneeDamper(const Data<S>& d, const ForceElement& e, const S& v) {
   const double vv = value(v);
-  if (vv >= 0) {
-    const S v11 = d.val(e.v11);
-    return vv <= value(v11) ? S(d.val(e.c1) * v) : S(d.val(e.c1) * v11 + d.val(e.c2) * (v - v11));
+  const S c1 = d.val(e.c1), c2 = d.val(e.c2), c3 = d.val(e.c3), c4 = d.val(e.c4);
+  const S v11 = d.val(e.v11), v22 = d.val(e.v22);
+  const double eps = std::min({value(d.val(e.knee_smoothing)), 0.5 * value(v11), -0.5 * value(v22)});
+  if (eps > 0) {
+    auto blend = [&](const S& vk, const S& fk, const S& cl, const S& cr) -> S {
+      const S x = (v - vk) / eps;
+      const S x2 = x * x;
+      const S sigma = 0.5 + x * (15.0 - x2 * (10.0 - 3.0 * x2)) / 16.0;
+      return fk + (v - vk) * (cl + (cr - cl) * sigma);
+    };
+    if (std::abs(vv) < eps) return blend(S(0), S(0), c3, c1);
+    if (std::abs(vv - value(v11)) < eps) return blend(v11, S(c1 * v11), c1, c2);
+    if (std::abs(vv - value(v22)) < eps) return blend(v22, S(c3 * v22), c4, c3);
   }
-  const S v22 = d.val(e.v22);
-  return vv >= value(v22) ? S(d.val(e.c3) * v) : S(d.val(e.c3) * v22 + d.val(e.c4) * (v - v22));
+  if (vv >= 0) return vv <= value(v11) ? S(c1 * v) : S(c1 * v11 + c2 * (v - v11));
+  return vv >= value(v22) ? S(c3 * v) : S(c3 * v22 + c4 * (v - v22));
 }
 
 namespace detail {

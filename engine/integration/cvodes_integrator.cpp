@@ -191,6 +191,7 @@ IntegratorStats CvodesIntegrator::stats() const {
   if (p_->ns > 0) {
     CVodeGetSensNumRhsEvals(m, &s.sens_rhs_evals);
     CVodeGetSensNumNonlinSolvIters(m, &s.sens_newton_iters);
+    CVodeGetSensNumErrTestFails(m, &s.sens_error_test_fails);
   }
   return s;
 }

@@ -38,7 +38,8 @@ struct IntegratorOptions {
 
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, newton_iters = 0, newton_fails = 0,
-       error_test_fails = 0, reinits = 0, sens_rhs_evals = 0, sens_newton_iters = 0;
+       error_test_fails = 0, reinits = 0, sens_rhs_evals = 0, sens_newton_iters = 0,
+       sens_error_test_fails = 0;
   double last_step = 0.0;
 };
 

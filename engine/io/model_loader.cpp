@@ -616,7 +616,7 @@ class Builder {
 
   // The paper's piecewise-linear damper: slopes c1..c4 [N s/m], knees v11 > 0 > v22 [m/s].
   void kneeDamper(const JsonIn& j, ForceElement& e) const {
-    j.allowKeys({"c1", "c2", "c3", "c4", "v11", "v22"});
+    j.allowKeys({"c1", "c2", "c3", "c4", "v11", "v22", "smoothing"});
     e.knee_damper = true;
     e.c1 = j["c1"].real(m_);
     e.c2 = j["c2"].real(m_);
@@ -628,6 +628,11 @@ class Builder {
       if (!(j[c].real(m_).value >= 0)) j[c].fail(std::string("damper slope ") + c + " must not be negative [N s/m]");
     if (!(e.v11.value > 0)) j["v11"].fail("the rebound knee v11 must be positive [m/s] (knees inverted?)");
     if (!(e.v22.value < 0)) j["v22"].fail("the compression knee v22 must be negative [m/s] (knees inverted?)");
+    if (j.has("smoothing")) {
+      e.knee_smoothing = j["smoothing"].real(m_);
+      if (!(e.knee_smoothing.value >= 0))
+        j["smoothing"].fail("the knee smoothing band must be a velocity >= 0 [m/s] (0: sharp knees)");
+    }
   }
 
   void controllers() {

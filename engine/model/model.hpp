@@ -137,6 +137,7 @@ struct ForceElement {
   // v < 0 (compression): c3 v down to v22 (< 0), then slope c4. Continuous at the knees.
   bool knee_damper = false;
   Real c1, c2, c3, c4, v11, v22;
+  Real knee_smoothing;  // half-width of the blend at each breakpoint [m/s]; 0: sharp knees
   // Tire: wheel centre and spin axis (reference), side, properties.
   std::shared_ptr<const TireProperties> tire;
   TireSide side = TireSide::Left;

@@ -121,9 +121,10 @@ void registerSensitivity(CLI::App& app) {
     printRanking(m.name + ", " + man.name + ": parameters by maximum absolute position sensitivity", rank);
     const IntegratorStats& st = r.simulation.stats;
     std::printf("integrator: %ld steps (%ld error-test failures, %ld of them in the sensitivities), %ld Newton "
-                "iterations, %ld right-hand sides, %ld Jacobians, %ld sensitivity right-hand sides (all %zu "
+                "iterations, %ld right-hand sides, %ld Jacobians (%s), %ld sensitivity right-hand sides (all %zu "
                 "directions each), %ld sensitivity corrector iterations\n",
                 st.steps, st.error_test_fails, st.sens_error_test_fails, st.newton_iters, st.rhs_evals, st.jac_evals,
+                st.exact_jacobian ? "ADOL-C" : "difference quotients",
                 st.sens_rhs_evals, sel.size(), st.sens_newton_iters);
     std::printf("%zu parameters, %ld steps, %.2f s wall; wrote %s/{states.csv, d_<parameter>.csv, ranking.json}\n",
                 sel.size(), st.steps, r.simulation.wall_seconds, out.c_str());

@@ -62,6 +62,19 @@ struct CvodesIntegrator::Impl {
       return -1;
     }
   }
+  static int jac(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    try {
+      self->sys->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));  // column-major, n × n
+      return 0;
+    } catch (const NumericalError& e) {
+      self->last_rhs_error = e.what();
+      return 1;
+    } catch (const std::exception& e) {
+      self->last_rhs_error = e.what();
+      return -1;
+    }
+  }
   static void errHandler(int, const char*, const char* function, char* msg, void* user) {
     auto* self = static_cast<Impl*>(user);
     self->last_cvodes_message = std::string(function) + ": " + msg;
@@ -100,6 +113,7 @@ void CvodesIntegrator::init(double t0, const double* y0, double t_stop) {
   p.A = SUNDenseMatrix(p.n, p.n, p.ctx);
   p.LS = SUNLinSol_Dense(p.y, p.A, p.ctx);
   p.check(CVodeSetLinearSolver(p.mem, p.LS, p.A), "CVodeSetLinearSolver");
+  if (p.sys->providesJacobian()) p.check(CVodeSetJacFn(p.mem, Impl::jac), "CVodeSetJacFn");
   if (p.opt.max_step > 0) p.check(CVodeSetMaxStep(p.mem, p.opt.max_step), "CVodeSetMaxStep");
   if (p.opt.initial_step > 0) p.check(CVodeSetInitStep(p.mem, p.opt.initial_step), "CVodeSetInitStep");
   p.check(CVodeSetMaxNumSteps(p.mem, p.opt.max_steps), "CVodeSetMaxNumSteps");
@@ -188,6 +202,7 @@ IntegratorStats CvodesIntegrator::stats() const {
   CVodeGetNumErrTestFails(m, &s.error_test_fails);
   CVodeGetLastStep(m, &s.last_step);
   s.reinits = p_->reinits;
+  s.exact_jacobian = p_->sys->providesJacobian();
   if (p_->ns > 0) {
     CVodeGetSensNumRhsEvals(m, &s.sens_rhs_evals);
     CVodeGetSensNumNonlinSolvIters(m, &s.sens_newton_iters);

@@ -20,6 +20,10 @@ class OdeSystem {
                               const double* const* s, double* const* sdot) {
     (void)ns; (void)t; (void)y; (void)ydot; (void)s; (void)sdot;
   }
+  // The Jacobian ∂f/∂y for the Newton matrix, column-major n × n into `jac`. Systems that do not
+  // provide it get CVODES' difference quotients.
+  virtual bool providesJacobian() const { return false; }
+  virtual void jacobian(double t, const double* y, double* jac) { (void)t; (void)y; (void)jac; }
 };
 
 struct IntegratorOptions {
@@ -40,6 +44,7 @@ struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, newton_iters = 0, newton_fails = 0,
        error_test_fails = 0, reinits = 0, sens_rhs_evals = 0, sens_newton_iters = 0,
        sens_error_test_fails = 0;
+  bool exact_jacobian = false;  // the system's own ∂f/∂y (else CVODES' difference quotients)
   double last_step = 0.0;
 };
 

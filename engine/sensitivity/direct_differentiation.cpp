@@ -70,6 +70,30 @@ class SensitivityOde : public MultibodyOde {
     }
   }
 
+  // ∂f/∂y for the Newton matrix, from the same ADOL-C evaluation as the sensitivity right-hand
+  // side: unit seeds on the state, as many columns per evaluation as there are directions.
+  bool providesJacobian() const override { return true; }
+  void jacobian(double t, const double* y, double* jac) override {
+    const size_t n = static_cast<size_t>(size()), nd = params_.size();
+    seeds_.assign(nd, std::vector<double>(n, 0.0));
+    cols_.assign(nd, std::vector<double>(n, 0.0));
+    std::vector<const double*> sp;
+    std::vector<double*> op;
+    for (size_t j = 0; j < nd; ++j) {
+      sp.push_back(seeds_[j].data());
+      op.push_back(cols_[j].data());
+    }
+    for (size_t c0 = 0; c0 < n; c0 += nd) {
+      const size_t cols = std::min(nd, n - c0);
+      for (size_t c = 0; c < cols; ++c) {
+        std::fill(seeds_[c].begin(), seeds_[c].end(), 0.0);
+        seeds_[c][c0 + c] = 1.0;
+      }
+      directional(t, y, sp.data(), false, op.data(), static_cast<int>(cols));
+      for (size_t c = 0; c < cols; ++c) std::copy(cols_[c].begin(), cols_[c].end(), jac + (c0 + c) * n);
+    }
+  }
+
   // Full AD evaluation at an output: the state of `d` (already evaluated) and sensitivities s.
   const Data<AD>& evaluateAt(double t, const std::vector<std::vector<double>>& s) {
     std::vector<const double*> ptr;
@@ -151,6 +175,7 @@ class SensitivityOde : public MultibodyOde {
   Data<AD> a_;
   SensitivityMethod method_;
   std::vector<AD> zi_, zdi_;
+  std::vector<std::vector<double>> seeds_, cols_;
 };
 
 // Records d(channel)/d(parameter) at every output.
@@ -195,38 +220,33 @@ class SensitivityHooks : public SimulationHooks {
   // Initial sensitivities of a run that starts from equilibrium. The equilibrium equations
   // r(u, b) = 0 (components of ẏ, equilibriumLayout) give du/db = -(∂r/∂u)⁻¹ ∂r/∂b by the
   // implicit function theorem; both Jacobians are exact, from the same ADOL-C evaluation as the
-  // sensitivity right-hand side: ∂r/∂b with the parameter seeds alone, ∂r/∂u column by column
-  // with unit seeds on the state (as many columns per evaluation as there are directions).
+  // sensitivity right-hand side: ∂r/∂b with the parameter seeds alone, ∂r/∂u from the state
+  // Jacobian ∂f/∂y that the Newton iteration also uses.
   void equilibriumSensitivities(Data<double>& d, MultibodyOde& ode) {
     const EquilibriumLayout lay = equilibriumLayout(d);
     std::vector<double> y;
     ode.stateVector(y);
     const size_t n = y.size(), ns = params_.size();
     const double t = d.t;
-    std::vector<std::vector<double>> seeds(ns, std::vector<double>(n, 0.0)), out(ns, std::vector<double>(n, 0.0));
-    auto run = [&](bool with_params) {
-      std::vector<const double*> sp;
-      std::vector<double*> op;
-      for (size_t j = 0; j < ns; ++j) {
-        sp.push_back(seeds[j].data());
-        op.push_back(out[j].data());
-      }
-      ode_->directional(t, y.data(), sp.data(), with_params, op.data(), static_cast<int>(ns));
-    };
+    // ∂f/∂b: the parameter seeds alone.
+    std::vector<std::vector<double>> zero(ns, std::vector<double>(n, 0.0)), out(ns, std::vector<double>(n, 0.0));
+    std::vector<const double*> sp;
+    std::vector<double*> op;
+    for (size_t j = 0; j < ns; ++j) {
+      sp.push_back(zero[j].data());
+      op.push_back(out[j].data());
+    }
+    ode_->directional(t, y.data(), sp.data(), true, op.data(), static_cast<int>(ns));
+    MatX<double> fy(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    ode_->jacobian(t, y.data(), fy.data());
     const Eigen::Index nu = static_cast<Eigen::Index>(lay.unknowns.size());
     const Eigen::Index ne = static_cast<Eigen::Index>(lay.equations.size());
     MatX<double> B(ne, static_cast<Eigen::Index>(ns)), A(ne, nu);
-    run(true);
-    for (Eigen::Index e = 0; e < ne; ++e)
-      for (size_t j = 0; j < ns; ++j) B(e, static_cast<Eigen::Index>(j)) = out[j][static_cast<size_t>(lay.equations[static_cast<size_t>(e)])];
-    for (Eigen::Index c0 = 0; c0 < nu; c0 += static_cast<Eigen::Index>(ns)) {
-      for (auto& v : seeds) std::fill(v.begin(), v.end(), 0.0);
-      const Eigen::Index cols = std::min<Eigen::Index>(static_cast<Eigen::Index>(ns), nu - c0);
-      for (Eigen::Index c = 0; c < cols; ++c) seeds[static_cast<size_t>(c)][static_cast<size_t>(lay.unknowns[static_cast<size_t>(c0 + c)])] = 1.0;
-      run(false);
-      for (Eigen::Index c = 0; c < cols; ++c)
-        for (Eigen::Index e = 0; e < ne; ++e)
-          A(e, c0 + c) = out[static_cast<size_t>(c)][static_cast<size_t>(lay.equations[static_cast<size_t>(e)])];
+    for (Eigen::Index e = 0; e < ne; ++e) {
+      const size_t row = static_cast<size_t>(lay.equations[static_cast<size_t>(e)]);
+      for (size_t j = 0; j < ns; ++j) B(e, static_cast<Eigen::Index>(j)) = out[j][row];
+      for (Eigen::Index c = 0; c < nu; ++c)
+        A(e, c) = fy(static_cast<Eigen::Index>(row), lay.unknowns[static_cast<size_t>(c)]);
     }
     ode.evaluate(t, y.data());  // leave the double workspace at the equilibrium state
     Eigen::FullPivLU<MatX<double>> lu(A);

@@ -54,8 +54,9 @@ TEST(Objectives, ComfortGradientMatchesFiniteDifferences) {
   man.road.bumps.resize(1);
   // The damper's influence is weak: central differences of the constraints with relative steps
   // 1e-4, 1e-3, 1e-2 scatter by 15 %, 0.6 %, 0.1 % around the AD value (integrator noise
-  // amplified by the KS aggregate), so the largest step and 2e-3 are used for them.
-  checkGradients(man, {"c1_f"}, 1e-2, 2e-4, 2e-3);
+  // amplified by the KS aggregate), so the largest step and 2e-3 are used for them; at that
+  // step the objective's central difference is within 2.5e-4 of AD (truncation), compared to 5e-4.
+  checkGradients(man, {"c1_f"}, 1e-2, 5e-4, 2e-3);
   // The air spring's free length acts strongly (truncation error 1 % at a 1e-2 step). With the
   // dampers' C2 knee blend the central differences of the grip aggregate scatter by 6e-4, 4e-4
   // and 1e-4 around the AD value at relative steps 3e-4, 1e-3, 3e-3 (rtol 1e-9), so the

@@ -84,15 +84,11 @@ int nodeOf(const Data<S>& d, int body) {
 }
 template <class S>
 Vec3<S> bodyPoint(const Data<S>& d, int body, const Eigen::Vector3d& P) {
-  const int n = nodeOf(d, body);
-  const Vec3<S> Ps = P.cast<S>();
-  return n < 0 ? Ps : Vec3<S>(d.R[static_cast<size_t>(n)] * Ps + d.p[static_cast<size_t>(n)]);
+  return worldPoint(d, nodeOf(d, body), P);
 }
 template <class S>
 Vec3<S> bodyVector(const Data<S>& d, int body, const Eigen::Vector3d& u) {
-  const int n = nodeOf(d, body);
-  const Vec3<S> us = u.cast<S>();
-  return n < 0 ? us : Vec3<S>(d.R[static_cast<size_t>(n)] * us);
+  return worldVector(d, nodeOf(d, body), u);
 }
 template <class S>
 Vec6<S> bodyVelocity(const Data<S>& d, int body) {

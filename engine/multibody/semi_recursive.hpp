@@ -1,4 +1,5 @@
 #pragma once
+#include <type_traits>
 // The double-step semi-recursive formulation (García de Jalón, Callejo, Hidalgo, "Efficient
 // solution of Maggi's equations", J. Comput. Nonlinear Dynam. 7:021003, 2012), in stages:
 //
@@ -62,12 +63,36 @@ template <class S> S kineticEnergy(const Data<S>& d);
 // 6×6 inertia of a body about the ground origin for Z = [ṡ; ω] (kinetic energy ½ ZᵀMZ).
 template <class S> Mat6<S> bodyInertia(const S& mass, const Vec3<S>& c, const Mat3<S>& JG);
 
+// R v for a constant vector v: products with double factors only, and none for the zero
+// components (unit axes, points on a frame's axes), which keeps AD operations to what the
+// values need.
+template <class S>
+Vec3<S> timesConstant(const Mat3<S>& R, const Eigen::Vector3d& v) {
+  Vec3<S> out = Vec3<S>::Zero();
+  for (int j = 0; j < 3; ++j) {
+    if (v(j) == 0.0) continue;
+    for (int i = 0; i < 3; ++i) out(i) += R(i, j) * v(j);
+  }
+  return out;
+}
+
 // Ground position / velocity of a point given in the reference frame of node n.
 template <class S>
+Vec3<S> worldPoint(const Data<S>& d, int n, const Eigen::Vector3d& P) {
+  return n < 0 ? Vec3<S>(P.cast<S>()) : Vec3<S>(timesConstant(d.R[static_cast<size_t>(n)], P) + d.p[static_cast<size_t>(n)]);
+}
+template <class S>
+Vec3<S> worldVector(const Data<S>& d, int n, const Eigen::Vector3d& u) {
+  return n < 0 ? Vec3<S>(u.cast<S>()) : timesConstant(d.R[static_cast<size_t>(n)], u);
+}
+// The same for a vector in the scalar type (for double, the overloads above serve).
+template <class S>
+  requires(!std::is_same_v<S, double>)
 Vec3<S> worldPoint(const Data<S>& d, int n, const Vec3<S>& P) {
   return n < 0 ? P : Vec3<S>(d.R[static_cast<size_t>(n)] * P + d.p[static_cast<size_t>(n)]);
 }
 template <class S>
+  requires(!std::is_same_v<S, double>)
 Vec3<S> worldVector(const Data<S>& d, int n, const Vec3<S>& u) {
   return n < 0 ? u : Vec3<S>(d.R[static_cast<size_t>(n)] * u);
 }

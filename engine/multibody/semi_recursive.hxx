@@ -88,15 +88,14 @@ void positionKinematics(Data<S>& d) {
     const size_t pk = root ? 0 : static_cast<size_t>(nd.parent);
     const Mat3<S> Rp = root ? Mat3<S>::Identity() : d.R[pk];
     const Vec3<S> pp = root ? Vec3<S>::Zero() : d.p[pk];
-    const Vec3<S> a = nd.axis.cast<S>();
-    const Vec3<S> u = Rp * a;  // joint axis in ground
+    const Vec3<S> u = timesConstant(Rp, nd.axis);  // joint axis in ground
     if (nd.kind == Node::Kind::Revolute) {
       // Rotation about the axis through `point`: x_parent = Rot (x - r) + r.
       const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
-      const Vec3<S> r = nd.point.cast<S>();
+      const Eigen::Vector3d& r = nd.point;
       d.R[k] = Rp * Rot;
-      d.p[k] = pp + Rp * (r - Rot * r);
-      const Vec3<S> rg = Rp * r + pp;
+      d.p[k] = pp + timesConstant(Rp, r) - timesConstant(d.R[k], r);
+      const Vec3<S> rg = timesConstant(Rp, r) + pp;
       d.b[k] << rg.cross(u), u;  // b = [r × u; u]
     } else {
       d.R[k] = Rp;
@@ -133,9 +132,9 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
     switch (cr.kind) {
       case ConstraintRow::Kind::PointAlong: {
         // Φ = (P_b - P_a) · n_c;  Φ̇ = (v_b - v_a)·n + d·(ω_c × n).
-        const Vec3<S> Pa = worldPoint(d, cr.a, Vec3<S>(cr.pa.cast<S>()));
-        const Vec3<S> Pb = worldPoint(d, cr.b, Vec3<S>(cr.pb.cast<S>()));
-        const Vec3<S> n = worldVector(d, cr.c, Vec3<S>(cr.u.cast<S>()));
+        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa);
+        const Vec3<S> Pb = worldPoint(d, cr.b, cr.pb);
+        const Vec3<S> n = worldVector(d, cr.c, cr.u);
         const Vec3<S> dv = Pb - Pa;
         d.phi(r) = dv.dot(n);
         if (!jacobian) break;
@@ -149,8 +148,8 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
       }
       case ConstraintRow::Kind::Dot: {
         // Φ = u_a · v_b - value;  Φ̇ = ω_a·(u × v) + ω_b·(v × u).
-        const Vec3<S> u = worldVector(d, cr.a, Vec3<S>(cr.u.cast<S>()));
-        const Vec3<S> v = worldVector(d, cr.b, Vec3<S>(cr.v.cast<S>()));
+        const Vec3<S> u = worldVector(d, cr.a, cr.u);
+        const Vec3<S> v = worldVector(d, cr.b, cr.v);
         d.phi(r) = u.dot(v) - S(cr.value);
         if (!jacobian) break;
         ja << Vec3<S>::Zero(), u.cross(v);
@@ -161,8 +160,8 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
       }
       case ConstraintRow::Kind::Distance: {
         // Φ = ½(|P_b - P_a|² - L²);  Φ̇ = d · (v_b - v_a).
-        const Vec3<S> Pa = worldPoint(d, cr.a, Vec3<S>(cr.pa.cast<S>()));
-        const Vec3<S> Pb = worldPoint(d, cr.b, Vec3<S>(cr.pb.cast<S>()));
+        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa);
+        const Vec3<S> Pb = worldPoint(d, cr.b, cr.pb);
         const Vec3<S> dv = Pb - Pa;
         const S L = d.val(cr.length);
         d.phi(r) = S(0.5) * (dv.dot(dv) - L * L);
@@ -359,7 +358,7 @@ void biasAccelerations(Data<S>& d) {
   }
   // Φ̈ at z̈ = 0 for every constraint row.
   auto vec_state = [&](int n, const Vec3<double>& u_ref, Vec3<S>& u, Vec3<S>& ud, Vec3<S>& udd) {
-    u = worldVector(d, n, Vec3<S>(u_ref.cast<S>()));
+    u = worldVector(d, n, u_ref);
     if (n < 0) {
       ud.setZero();
       udd.setZero();
@@ -371,7 +370,7 @@ void biasAccelerations(Data<S>& d) {
     udd = al.cross(u) + w.cross(ud);
   };
   auto point_state = [&](int n, const Vec3<double>& P_ref, Vec3<S>& P, Vec3<S>& v, Vec3<S>& a) {
-    P = worldPoint(d, n, Vec3<S>(P_ref.cast<S>()));
+    P = worldPoint(d, n, P_ref);
     if (n < 0) {
       v.setZero();
       a.setZero();
@@ -422,6 +421,17 @@ Mat6<S> bodyInertia(const S& mass, const Vec3<S>& c, const Mat3<S>& JG) {
   M.template bottomLeftCorner<3, 3>() = mass * cx;
   M.template bottomRightCorner<3, 3>() = JG - mass * cx * cx;
   return M;
+}
+
+// M A for the body inertia above without forming M: with A = [a; α] (acceleration of the point
+// at the ground origin, angular acceleration), f = m (a + α × c) and M A = [f; c × f + J_G α].
+template <class S>
+Vec6<S> bodyInertiaTimes(const S& mass, const Vec3<S>& c, const Mat3<S>& JG, const Vec6<S>& A) {
+  const Vec3<S> al = A.template tail<3>();
+  const Vec3<S> f = mass * (A.template head<3>() + al.cross(c));
+  Vec6<S> out;
+  out << f, c.cross(f) + JG * al;
+  return out;
 }
 
 // Velocity terms of body i about the ground origin, h = [m ω×v_G; c × (m ω×v_G) + ω × J_G ω]
@@ -560,9 +570,7 @@ VecX<S> maggiResidual(Data<S>& d) {
     const int nd = m.bodies[i].node;
     if (nd < 0) continue;
     const size_t k = static_cast<size_t>(nd);
-    const Mat6<S> Mb = bodyInertia(d.mass[i], d.c[i], d.J[i]);
-    const Vec6<S> h = velocityTerms(d, i);
-    d.Fbar[k] += Mb * A[k] + h - d.F[i];
+    d.Fbar[k] += bodyInertiaTimes(d.mass[i], d.c[i], d.J[i], A[k]) + velocityTerms(d, i) - d.F[i];
   }
   for (size_t kk = n; kk-- > 0;) {
     const int pa = m.nodes[kk].parent;

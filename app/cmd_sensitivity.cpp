@@ -76,11 +76,17 @@ void registerSensitivity(CLI::App& app) {
       writeFileAtomically((fs::path(out) / ("d_" + p.name + ".csv")).string(), [&](std::ostream& os) {
         os << "t";
         for (size_t c = 0; c < r.names.size(); ++c) os << ",d" << r.names[c] << "/d" << p.name;
-        os << "\n" << std::setprecision(10);
+        os << "\n";
+        std::string row;
         for (size_t k = 0; k < t.size(); ++k) {
-          os << t[k];
-          for (size_t c = 0; c < r.names.size(); ++c) os << ',' << r.values[j][c][k];
-          os << '\n';
+          row.clear();
+          appendCsvNumber(row, t[k], 10);
+          for (size_t c = 0; c < r.names.size(); ++c) {
+            row += ',';
+            appendCsvNumber(row, r.values[j][c][k], 10);
+          }
+          row += '\n';
+          os.write(row.data(), static_cast<std::streamsize>(row.size()));
         }
       });
     }

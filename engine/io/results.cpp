@@ -1,5 +1,6 @@
 #include "engine/io/results.hpp"
 
+#include <charconv>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 
@@ -11,13 +12,25 @@ namespace camber {
 void writeResultsCsv(const std::string& path, const SimulationResult& r) {
   writeFileAtomically(path, [&](std::ostream& os) {
     for (size_t c = 0; c < r.channels.size(); ++c) os << (c ? "," : "") << r.channels[c].name;
-    os << '\n' << std::setprecision(12);
+    os << '\n';
     const size_t n = r.channels.empty() ? 0 : r.channels[0].values.size();
+    std::string row;
     for (size_t i = 0; i < n; ++i) {
-      for (size_t c = 0; c < r.channels.size(); ++c) os << (c ? "," : "") << r.channels[c].values[i];
-      os << '\n';
+      row.clear();
+      for (size_t c = 0; c < r.channels.size(); ++c) {
+        if (c) row += ',';
+        appendCsvNumber(row, r.channels[c].values[i], 12);
+      }
+      row += '\n';
+      os.write(row.data(), static_cast<std::streamsize>(row.size()));
     }
   });
+}
+
+void appendCsvNumber(std::string& row, double v, int digits) {
+  char buf[40];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+  row.append(buf, res.ptr);
 }
 
 void writeResultsJson(const std::string& path, const Model& m, const SimulationResult& r) {

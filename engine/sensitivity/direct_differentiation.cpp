@@ -1,6 +1,7 @@
 #include "engine/sensitivity/direct_differentiation.hpp"
 
 #include <cstdio>
+#include <type_traits>
 #include <unistd.h>
 
 #include "engine/core/adolc_eigen.hpp"
@@ -259,43 +260,43 @@ class SensitivityHooks : public SimulationHooks {
         s0_[j][static_cast<size_t>(lay.unknowns[static_cast<size_t>(c)])] = du(c, static_cast<Eigen::Index>(j));
   }
 
+  // Appends every channel's derivatives to out_. Channel names and units are built on the first
+  // output only (`name` is a string or a callable returning one).
   void record(const Data<AD>& a) {
     const size_t ns = params_.size();
-    std::vector<std::pair<std::string, std::string>> names;
-    std::vector<std::vector<double>> vals(ns);
-    auto add = [&](const std::string& n, const std::string& u, const AD& x) {
-      names.emplace_back(n, u);
-      for (size_t j = 0; j < ns; ++j) vals[j].push_back(x.getADValue(j));
+    const bool first = out_.names.empty();
+    if (first) out_.values.assign(ns, {});
+    size_t c = 0;
+    auto add = [&](auto&& name, const char* unit, const AD& x) {
+      if (first) {
+        if constexpr (std::is_invocable_v<decltype(name)>) out_.names.push_back(name());
+        else out_.names.emplace_back(name);
+        out_.units.emplace_back(unit);
+        for (size_t j = 0; j < ns; ++j) out_.values[j].emplace_back();
+      }
+      for (size_t j = 0; j < ns; ++j) out_.values[j][c].push_back(x.getADValue(j));
+      ++c;
     };
     for (int k = 0; k < m_.nq(); ++k) {
       const bool rot = m_.nodes[static_cast<size_t>(k)].kind == Node::Kind::Revolute;
-      add("q." + m_.coordName(k), rot ? "rad" : "m", a.z(k));
-      add("qd." + m_.coordName(k), rot ? "rad/s" : "m/s", a.zd(k));
-      add("qdd." + m_.coordName(k), rot ? "rad/s²" : "m/s²", a.zdd(k));
+      add([&] { return "q." + m_.coordName(k); }, rot ? "rad" : "m", a.z(k));
+      add([&] { return "qd." + m_.coordName(k); }, rot ? "rad/s" : "m/s", a.zd(k));
+      add([&] { return "qdd." + m_.coordName(k); }, rot ? "rad/s²" : "m/s²", a.zdd(k));
     }
     const char* ax[3] = {"x", "y", "z"};
     for (size_t b = 0; b < m_.bodies.size(); ++b)
-      for (int i = 0; i < 3; ++i) add("pos." + m_.bodies[b].name + "." + ax[i], "m", a.c[b](i));
+      for (int i = 0; i < 3; ++i) add([&] { return "pos." + m_.bodies[b].name + "." + ax[i]; }, "m", a.c[b](i));
     if (m_.vehicle.present) {
       vehicleChannels(m_, a, add);
       for (size_t k = 0; k < m_.forces.size(); ++k) {
         if (m_.forces[k].kind != ForceElement::Kind::Tire) continue;
-        const std::string t = "tire." + m_.forces[k].name + ".";
-        add(t + "fx", "N", a.tires[k].fx);
-        add(t + "fy", "N", a.tires[k].fy);
-        add(t + "fz", "N", a.tires[k].fz);
-        add(t + "grip", "-", tireGrip(m_, k, a.tires[k]));
+        const std::string& tn = m_.forces[k].name;
+        add([&] { return "tire." + tn + ".fx"; }, "N", a.tires[k].fx);
+        add([&] { return "tire." + tn + ".fy"; }, "N", a.tires[k].fy);
+        add([&] { return "tire." + tn + ".fz"; }, "N", a.tires[k].fz);
+        add([&] { return "tire." + tn + ".grip"; }, "-", tireGrip(m_, k, a.tires[k]));
       }
     }
-    if (out_.names.empty()) {
-      for (auto& [n, u] : names) {
-        out_.names.push_back(n);
-        out_.units.push_back(u);
-      }
-      out_.values.assign(ns, std::vector<std::vector<double>>(names.size()));
-    }
-    for (size_t j = 0; j < ns; ++j)
-      for (size_t c = 0; c < names.size(); ++c) out_.values[j][c].push_back(vals[j][c]);
   }
 
   const Model& m_;

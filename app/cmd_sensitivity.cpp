@@ -44,6 +44,7 @@ void registerSensitivity(CLI::App& app) {
   static std::vector<std::string> sets;
   static double rtol = 0, atol = 0;
   static bool no_errcon = false;
+  static std::string method = "implicit";
   cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--params", params, "design (every parameter not marked \"design\": false), all, or a comma-separated list of names")->capture_default_str();
@@ -53,6 +54,12 @@ void registerSensitivity(CLI::App& app) {
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
   cmd->add_flag("--no-sensitivity-error-control", no_errcon,
                 "Leave the sensitivities out of the integrator's error test (faster, accuracy not checked)");
+  cmd->add_option("--method", method,
+                  "How ADOL-C differentiates the right-hand side: implicit (traceless, dynamics by the implicit "
+                  "function theorem; fastest), full-ad (traceless through everything) or tape (taped, replayed by "
+                  "fov_forward, retaped when a branch changes); the last two are for cross-checks")
+      ->check(CLI::IsMember({"implicit", "full-ad", "tape"}))
+      ->capture_default_str();
   cmd->callback([] {
     const Maneuver man = loadManeuver(maneuver);
     const Model m = applyManeuver(loadModel(file, parseSets(sets)), man);
@@ -65,7 +72,10 @@ void registerSensitivity(CLI::App& app) {
     std::error_code ec;
     fs::create_directories(out, ec);
     if (ec || !fs::is_directory(out)) throw InputError(out, "--out", "cannot create the output folder: " + ec.message());
-    const SensitivityResult r = simulateWithSensitivities(m, opt, sel);
+    const SensitivityMethod how = method == "tape"      ? SensitivityMethod::Tape
+                                  : method == "full-ad" ? SensitivityMethod::FullAD
+                                                        : SensitivityMethod::ImplicitDynamics;
+    const SensitivityResult r = simulateWithSensitivities(m, opt, sel, how);
     const std::vector<RankEntry> rank = rankParameters(m, r);
     // States (as camber simulate writes them).
     writeResultsCsv((fs::path(out) / "states.csv").string(), r.simulation);
@@ -117,7 +127,8 @@ void registerSensitivity(CLI::App& app) {
     const nlohmann::json doc = {{"model", m.name},
                                 {"maneuver", man.name},
                                 {"integrator", {{"rtol", opt.integrator.rtol}, {"atol", opt.integrator.atol},
-                                                {"sensitivity_error_control", opt.integrator.sensitivity_error_control}}},
+                                                {"sensitivity_error_control", opt.integrator.sensitivity_error_control},
+                                                {"method", method}}},
                                 {"steps", r.simulation.stats.steps},
                                 {"sensitivity_rhs_evaluations", r.simulation.stats.sens_rhs_evals},
                                 {"wall_seconds", r.simulation.wall_seconds},
@@ -132,6 +143,10 @@ void registerSensitivity(CLI::App& app) {
                 st.steps, st.error_test_fails, st.sens_error_test_fails, st.newton_iters, st.rhs_evals, st.jac_evals,
                 st.exact_jacobian ? "ADOL-C" : "difference quotients",
                 st.sens_rhs_evals, sel.size(), st.sens_newton_iters);
+    if (how == SensitivityMethod::Tape)
+      std::printf("ADOL-C tapes: %ld recorded, %ld sensitivity right-hand sides from replays, %ld replays rejected "
+                  "(a changed branch)\n",
+                  r.tapes, r.tape_replays, r.tape_rejections);
     std::printf("%zu parameters, %ld steps, %.2f s wall; wrote %s/{states.csv, d_<parameter>.csv, ranking.json}\n",
                 sel.size(), st.steps, r.simulation.wall_seconds, out.c_str());
   });

@@ -4,8 +4,10 @@
 //
 //   ad/double                  the plain double RHS (reference cost)
 //   ad/traceless-fullAD        adtl::adouble, 19 directions, through the whole evaluation
-//   ad/tape-record             taping the same evaluation (adouble on a tape): the retape cost
-//   ad/tape-fov_forward        replaying the tape in vector forward mode (fov_forward), 19 directions
+//   ad/tape-record             taping the same evaluation (adouble on a tape, engine TapedRhs,
+//                              as SensitivityMethod::Tape records it): the retape cost
+//   ad/tape-fov_forward        replaying the tape in vector forward mode (fov_forward), 19
+//                              directions, with the replay's validity check
 //
 // The default sensitivity path (SensitivityMethod::ImplicitDynamics, traceless) is cheaper than
 // traceless-fullAD; its cost per call is measured in integrated runs by bench_sensitivity.
@@ -24,7 +26,9 @@
 #include "engine/maneuvers/maneuver.hpp"
 #include "engine/multibody/partition.hpp"
 #include "engine/multibody/semi_recursive.hpp"
+#include "engine/integration/simulation.hpp"
 #include "engine/sensitivity/direct_differentiation.hpp"
+#include "engine/sensitivity/taped_rhs.hpp"
 
 namespace {
 
@@ -96,78 +100,48 @@ void benchTraceless(benchmark::State& state) {
   state.counters["directions"] = static_cast<double>(np);
 }
 
-// Tape: independents are the independent coordinates, their rates and all parameters;
-// dependents the independent accelerations.
-void recordTape(Setup& s, short tag, std::vector<double>& x, int& m) {
-  Data<::adouble> t(s.model);
-  t.part = s.d.part;
-  const auto zi = indep(s.d, false), zdi = indep(s.d, true);
-  const size_t ni = zi.size(), np = s.model.parameters.size();
-  x.clear();
-  trace_on(tag);
-  for (Eigen::Index k = 0; k < s.d.z.size(); ++k) {
-    t.z(k) = s.d.z(k);
-    t.zd(k) = s.d.zd(k);
+// The engine's taped right-hand side (engine/sensitivity/taped_rhs.hpp): independents the
+// state and the design parameters, dependents the accelerations and controller rates.
+struct TapeCase {
+  std::vector<double> y, f;
+  std::vector<std::vector<double>> s, sdot;
+  std::vector<const double*> sp;
+  std::vector<double*> op;
+  explicit TapeCase(Setup& st) {
+    MultibodyOde ode(st.d, SolverOptions{});
+    ode.stateVector(y);
+    f.resize(y.size());
+    ode.rhs(0.0, y.data(), f.data());
+    s.assign(st.params.size(), std::vector<double>(y.size(), 0.0));  // parameter directions only
+    sdot = s;
+    for (size_t j = 0; j < s.size(); ++j) {
+      sp.push_back(s[j].data());
+      op.push_back(sdot[j].data());
+    }
   }
-  std::vector<::adouble> tzi(ni), tzdi(ni);
-  for (size_t i = 0; i < ni; ++i) {
-    tzi[i] <<= zi[i];
-    x.push_back(zi[i]);
+  bool replay(TapedRhs& tape) {
+    return tape.replay(y.data(), f.data(), sp.data(), true, op.data(), static_cast<int>(sp.size()));
   }
-  for (size_t i = 0; i < ni; ++i) {
-    tzdi[i] <<= zdi[i];
-    x.push_back(zdi[i]);
-  }
-  for (size_t p = 0; p < np; ++p) {
-    t.params[p] <<= s.model.parameters[p].value;
-    x.push_back(s.model.parameters[p].value);
-  }
-  resolveConstants(t);
-  evaluateMotion(t, 0.0, tzi.data(), tzdi.data());
-  std::vector<double> y(ni);
-  for (size_t i = 0; i < ni; ++i) t.zdd_i(static_cast<Eigen::Index>(i)) >>= y[i];
-  trace_off();
-  m = static_cast<int>(ni);
-}
-
-// Seed matrix of the tape's n independents (z_i, ż_i, all parameters) for one direction per
-// design parameter (myalloc2; the caller frees it).
-double** parameterSeeds(const Setup& s, int n) {
-  const int p = static_cast<int>(s.params.size());
-  const size_t ni = s.d.part.indep.size();
-  double** X = myalloc2(n, p);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < p; ++j) X[i][j] = 0.0;
-  for (int j = 0; j < p; ++j) X[2 * ni + static_cast<size_t>(s.params[static_cast<size_t>(j)])][j] = 1.0;
-  return X;
-}
+};
 
 void benchTapeRecord(benchmark::State& state) {
   Setup& s = setup();
-  std::vector<double> x;
-  int m = 0;
-  for (auto _ : state) recordTape(s, 1, x, m);
+  TapedRhs tape(s.model, s.params, 1);
+  for (auto _ : state) tape.record(s.d, 0.0);
 }
 
 void benchTapeForward(benchmark::State& state) {
   Setup& s = setup();
-  std::vector<double> x;
-  int m = 0;
-  recordTape(s, 2, x, m);
-  const int n = static_cast<int>(x.size());
-  const int p = static_cast<int>(s.params.size());
-  double** X = parameterSeeds(s, n);
-  double** Y = myalloc2(m, p);
-  std::vector<double> y(static_cast<size_t>(m));
-  int rc = 0;
+  TapedRhs tape(s.model, s.params, 2);
+  tape.record(s.d, 0.0);
+  TapeCase c(s);
+  bool ok = true;
   for (auto _ : state) {
-    rc = fov_forward(2, m, n, p, x.data(), X, y.data(), Y);
-    benchmark::DoNotOptimize(Y[0]);
+    ok = c.replay(tape) && ok;
+    benchmark::DoNotOptimize(c.sdot[0].data());
   }
-  state.counters["directions"] = p;
-  state.counters["return_code"] = rc;
-  myfree2(X);
-  myfree2(Y);
+  state.counters["directions"] = static_cast<double>(s.params.size());
+  state.counters["valid"] = ok ? 1 : 0;
 }
 
 }  // namespace
@@ -189,24 +163,22 @@ int main(int argc, char** argv) {
     const auto zi = indep(s.d, false), zdi = indep(s.d, true);
     std::vector<adtl::adouble> azi(zi.begin(), zi.end()), azdi(zdi.begin(), zdi.end());
     evaluateMotion(a, 0.0, azi.data(), azdi.data());
-    std::vector<double> x;
-    int m = 0;
-    recordTape(s, 3, x, m);
-    const int n = static_cast<int>(x.size()), p = static_cast<int>(np);
-    double** X = parameterSeeds(s, n);
-    double** Y = myalloc2(m, p);
-    std::vector<double> y(static_cast<size_t>(m));
-    fov_forward(3, m, n, p, x.data(), X, y.data(), Y);
+    TapedRhs tape(s.model, s.params, 3);
+    tape.record(s.d, 0.0);
+    TapeCase c(s);
+    if (!c.replay(tape)) {
+      std::fprintf(stderr, "bench_ad_modes: the tape does not reproduce the state it was recorded at\n");
+      return 1;
+    }
+    const size_t ni = s.d.part.indep.size();
     double worst = 0, scale = 0;
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; j < p; ++j) {
-        const double t = a.zdd_i(i).getADValue(static_cast<size_t>(j));
-        worst = std::max(worst, std::abs(Y[i][j] - t));
+    for (size_t i = 0; i < ni; ++i)
+      for (size_t j = 0; j < np; ++j) {
+        const double t = a.zdd_i(static_cast<Eigen::Index>(i)).getADValue(j);
+        worst = std::max(worst, std::abs(c.sdot[j][ni + i] - t));
         scale = std::max(scale, std::abs(t));
       }
     std::printf("tape vs traceless derivatives: max difference %.3g of max %.3g\n", worst, scale);
-    myfree2(X);
-    myfree2(Y);
   }
   benchmark::RegisterBenchmark("ad/double", benchDouble)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/traceless-fullAD", benchTraceless)->Unit(benchmark::kMicrosecond);

@@ -12,8 +12,8 @@
 //                                 parameter at b ± h (39 simulations as counted by the paper,
 //                                 h = 1e-4 |b|; the nominal run is not needed by the formula but
 //                                 gives the states).
-//   dd-method/coach/step-steer    SensitivityMethod::FullAD against ImplicitDynamics, 19
-//                                 parameters (time: the FullAD run).
+//   dd-method/coach/step-steer    SensitivityMethod::FullAD and ::Tape against ImplicitDynamics,
+//                                 19 parameters (time: the other method's run).
 //
 // Counters: wall_s (one evaluation), ratio_to_plain (wall_s / median wall time of 3 plain runs of
 // the same maneuver, measured outside the timed region), runs, steps (integrator steps summed
@@ -164,13 +164,14 @@ void benchFiniteDifferences(benchmark::State& state, const Case* c, bool central
   state.counters["rel_step"] = rel_step;
 }
 
-// FullAD against ImplicitDynamics on the same 19 parameters: manual time is the FullAD run;
-// counters give both wall times, their ratio and the largest difference between the two
+// Another method (FullAD, Tape) against ImplicitDynamics on the same 19 parameters: manual time
+// is the other method's run; counters give both wall times, their ratio and the largest
+// difference between the two
 // methods' coordinate sensitivities (q.*), relative to each channel's largest value, over the
 // channels a parameter really moves (|b| max|dq/db| >= 1e-6 m or rad: a driven or decoupled
 // coordinate has sensitivities at round-off level, 1e-13 and below, whose relative difference
 // means nothing).
-void benchMethods(benchmark::State& state, const Case* c) {
+void benchMethods(benchmark::State& state, const Case* c, camber::SensitivityMethod other) {
   try {
     plainSeconds(c);
     for (auto _ : state) {
@@ -179,8 +180,7 @@ void benchMethods(benchmark::State& state, const Case* c) {
           camber::simulateWithSensitivities(c->model, c->options, c->params, camber::SensitivityMethod::ImplicitDynamics);
       const double w_implicit = seconds(w0);
       w0 = std::chrono::steady_clock::now();
-      const camber::SensitivityResult full =
-          camber::simulateWithSensitivities(c->model, c->options, c->params, camber::SensitivityMethod::FullAD);
+      const camber::SensitivityResult full = camber::simulateWithSensitivities(c->model, c->options, c->params, other);
       const double w_full = seconds(w0);
       state.SetIterationTime(w_full);
       double worst = 0;
@@ -189,7 +189,7 @@ void benchMethods(benchmark::State& state, const Case* c) {
           if (implicit.names[k].rfind("q.", 0) != 0) continue;
           const std::vector<double>& a = implicit.values[j][k];
           const std::vector<double>* b = full.find(j, implicit.names[k]);
-          if (!b || b->size() != a.size()) throw std::runtime_error("FullAD and ImplicitDynamics channels differ");
+          if (!b || b->size() != a.size()) throw std::runtime_error("the two methods' channels differ");
           double scale = 0, diff = 0;
           for (size_t i = 0; i < a.size(); ++i) {
             scale = std::max(scale, std::abs(a[i]));
@@ -199,12 +199,16 @@ void benchMethods(benchmark::State& state, const Case* c) {
           if (b_abs * scale >= 1e-6) worst = std::max(worst, diff / scale);
         }
       state.counters["implicit_s"] = w_implicit;
-      state.counters["full_ad_s"] = w_full;
-      state.counters["full_over_implicit"] = w_full / w_implicit;
+      state.counters["other_s"] = w_full;
+      state.counters["other_over_implicit"] = w_full / w_implicit;
       state.counters["ratio_to_plain"] = w_full / plainSeconds(c);
       state.counters["implicit_ratio_to_plain"] = w_implicit / plainSeconds(c);
       state.counters["steps_implicit"] = static_cast<double>(implicit.simulation.stats.steps);
-      state.counters["steps_full_ad"] = static_cast<double>(full.simulation.stats.steps);
+      state.counters["steps_other"] = static_cast<double>(full.simulation.stats.steps);
+      if (other == camber::SensitivityMethod::Tape) {
+        state.counters["tapes"] = static_cast<double>(full.tapes);
+        state.counters["tape_replays"] = static_cast<double>(full.tape_replays);
+      }
       state.counters["max_rel_diff_q"] = worst;
     }
   } catch (const std::exception& e) {
@@ -240,10 +244,13 @@ void registerAll() {
         ->UseRealTime()
         ->Iterations(1);
   }
-  benchmark::RegisterBenchmark("dd-method/coach/step-steer/full-ad-vs-implicit", benchMethods, &cases().front())
-      ->Unit(benchmark::kSecond)
-      ->UseManualTime()
-      ->Iterations(1);
+  for (auto [name, method] : {std::pair{"full-ad", camber::SensitivityMethod::FullAD},
+                               std::pair{"tape", camber::SensitivityMethod::Tape}})
+    benchmark::RegisterBenchmark((std::string("dd-method/coach/step-steer/") + name + "-vs-implicit").c_str(),
+                                 benchMethods, &cases().front(), method)
+        ->Unit(benchmark::kSecond)
+        ->UseManualTime()
+        ->Iterations(1);
 }
 
 }  // namespace

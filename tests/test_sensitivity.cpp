@@ -178,15 +178,9 @@ TEST(Sensitivity, CoachStepSteerLateralAccelerationMatchesFiniteDifferences) {
 namespace camber {
 namespace {
 
-// Two ways of differentiating the dynamics stage must agree to rounding: ADOL-C through the
-// whole evaluation (mass matrix and Cholesky in AD scalars) and the implicit function theorem on
-// Maggi's equations with double solves (the default).
-TEST(Sensitivity, ImplicitDynamicsEqualsFullAD) {
-  const Maneuver man = coachManeuver("speed-bumps", 0.7, 1e-8);
-  const Model m = applyManeuver(loadModel(coachFile()), man);
-  const auto sel = selectParameters(m, {"l0_f", "c1_r", "k_f"});
-  const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::ImplicitDynamics);
-  const SensitivityResult b = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::FullAD);
+// Every channel's derivatives of two runs agree to `tol` of their scale.
+void expectSameSensitivities(const Model& m, const std::vector<int>& sel, const SensitivityResult& a,
+                             const SensitivityResult& b, double tol) {
   ASSERT_EQ(a.names, b.names);
   for (size_t j = 0; j < sel.size(); ++j)
     for (const char* ch : {"q.chassis.z", "qd.chassis.pitch", "qdd.chassis.z", "vehicle.az", "tire.fl.fz"}) {
@@ -198,8 +192,40 @@ TEST(Sensitivity, ImplicitDynamicsEqualsFullAD) {
         scale = std::max(scale, std::abs(y[k]));
       }
       EXPECT_GT(scale, 0.0) << ch;
-      EXPECT_LT(worst, 1e-6 * scale) << ch << " d/d" << m.parameters[static_cast<size_t>(sel[j])].name;
+      EXPECT_LT(worst, tol * scale) << ch << " d/d" << m.parameters[static_cast<size_t>(sel[j])].name;
     }
+}
+
+// Two ways of differentiating the dynamics stage must agree to rounding: ADOL-C through the
+// whole evaluation (mass matrix and Cholesky in AD scalars) and the implicit function theorem on
+// Maggi's equations with double solves (the default).
+TEST(Sensitivity, ImplicitDynamicsEqualsFullAD) {
+  const Maneuver man = coachManeuver("speed-bumps", 0.7, 1e-8);
+  const Model m = applyManeuver(loadModel(coachFile()), man);
+  const auto sel = selectParameters(m, {"l0_f", "c1_r", "k_f"});
+  const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::ImplicitDynamics);
+  const SensitivityResult b = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::FullAD);
+  expectSameSensitivities(m, sel, a, b, 1e-6);
+}
+
+// ADOL-C's tape (recorded, replayed by fov_forward, recorded again when a replay no longer
+// reproduces the double evaluation) against the traceless default, through the front wheels'
+// first bump (contact on the bump, damper breakpoints): the same sensitivities, tapes reused
+// between branch changes and recorded again at them.
+TEST(Sensitivity, TapeEqualsTraceless) {
+  Maneuver man = coachManeuver("speed-bumps", 0.8, 1e-8);
+  man.road.bumps.resize(1);
+  const Model m = applyManeuver(loadModel(coachFile()), man);
+  const auto sel = selectParameters(m, {"l0_f", "c1_f"});
+  const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::ImplicitDynamics);
+  const SensitivityResult b = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::Tape);
+  // A replay is accepted within 1e-6 of ẏ (taped_rhs.cpp), so the two runs' step sequences part
+  // slightly: worst measured difference 1.2e-6 of the scale (qd.chassis.pitch, tire.fl.fz / l0_f).
+  expectSameSensitivities(m, sel, a, b, 5e-6);
+  EXPECT_GT(b.tapes, 1);                // branch changes were detected and retaped
+  EXPECT_GT(b.tape_replays, b.tapes);   // and tapes were reused in between
+  EXPECT_GT(b.tape_rejections, 0);
+  EXPECT_EQ(a.tapes, 0);
 }
 
 }  // namespace

@@ -21,6 +21,10 @@ namespace camber {
 struct SolverOptions {
   double position_tol = 1e-12;  // ‖Φ‖∞ at convergence of the position problem
   int position_max_iter = 30;
+  // AD scalars on the generic Newton path: corrections taken in S after the values converged.
+  // One sets the implicit-function derivatives; a tape that is replayed at other states takes
+  // more, so that its fixed iteration count still converges from its recorded starting point.
+  int ad_corrections = 1;
 };
 
 // Position stage: node poses R, p and screw axes b from d.z (no constraint solving).

@@ -239,14 +239,14 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   }
   MatX<S> Jd(nr, nr);
   VecX<S> res(nr);
-  // Newton–Raphson on the dependent coordinates. For AD scalars, one more correction is taken
-  // in S once the values have converged: whatever derivatives the starting point carried, that
+  // Newton–Raphson on the dependent coordinates. For AD scalars, o.ad_corrections more
+  // corrections (default 1) are taken in S once the values have converged: whatever derivatives the starting point carried, that
   // step sets dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b) at the converged configuration (the implicit
   // function theorem), with an error proportional to the closure residual only. The constraint
   // Jacobian and its factorization are then re-evaluated so the velocity stage differentiates
   // the Jacobian of the final configuration.
   constexpr bool plain = std::is_same_v<S, double>;
-  bool final_step = false;
+  int corrections_left = -1;  // AD scalars: corrections still to take after convergence
   if constexpr (std::is_same_v<S, adtl::adouble>) {
     const Model& m = *d.model;
     const bool param_free = std::none_of(m.rows.begin(), m.rows.end(), [](const ConstraintRow& r) {
@@ -299,10 +299,12 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
       for (Eigen::Index j = 0; j < nr; ++j) Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
     d.lu_dep.compute(Jd);
     d.newton_iterations = it;
-    if (final_step) break;
-    if (err <= o.position_tol) {
+    if (corrections_left == 0) break;
+    if (corrections_left > 0) {
+      --corrections_left;
+    } else if (err <= o.position_tol) {
       if (plain) break;
-      final_step = true;
+      corrections_left = std::max(0, o.ad_corrections - 1);
     }
     if (!std::isfinite(err) || it >= o.position_max_iter)
       throw NumericalError(t, "position problem did not converge: closure residual " +

@@ -1,16 +1,18 @@
 #include "engine/sensitivity/direct_differentiation.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <type_traits>
-#include <unistd.h>
 
 #include "engine/core/adolc_eigen.hpp"
 
 #include <Eigen/LU>
 #include "engine/core/errors.hpp"
+#include "engine/core/quiet_stderr.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/integration/equilibrium.hpp"
 #include "engine/integration/vehicle_channels.hpp"
+#include "engine/sensitivity/taped_rhs.hpp"
 
 namespace camber {
 namespace {
@@ -18,17 +20,8 @@ namespace {
 // adtl::setNumDir prints a warning on every call; the number of directions is set once per run,
 // before any traceless adouble exists, so the warning carries no information here.
 void setDirections(size_t n) {
-  std::fflush(stderr);
-  const int saved = dup(2);
-  FILE* null = std::fopen("/dev/null", "w");
-  if (null) dup2(fileno(null), 2);
+  QuietStderr quiet;
   adtl::setNumDir(n);
-  std::fflush(stderr);
-  if (saved >= 0) {
-    dup2(saved, 2);
-    close(saved);
-  }
-  if (null) std::fclose(null);
 }
 
 using AD = adtl::adouble;
@@ -37,12 +30,26 @@ using AD = adtl::adouble;
 // one direction per parameter).
 class SensitivityOde : public MultibodyOde {
  public:
-  SensitivityOde(Data<double>& d, SolverOptions so, std::vector<int> params, SensitivityMethod method)
-      : MultibodyOde(d, so), d_(d), params_(std::move(params)), a_(*d.model), method_(method) {}
+  SensitivityOde(Data<double>& d, SolverOptions so, std::vector<int> params, SensitivityMethod method,
+                 SensitivityResult& out)
+      : MultibodyOde(d, so), d_(d), params_(std::move(params)), a_(*d.model), method_(method), out_(out),
+        tape_(*d.model, params_, 7) {}
+  ~SensitivityOde() override {
+    out_.tapes = tape_.tapes();
+    out_.tape_replays = tape_.replays();
+    out_.tape_rejections = tape_.rejections();
+  }
 
   void sensitivityRhs(int ns, double t, const double* y, const double*, const double* const* s,
                       double* const* sdot) override {
-    directional(t, y, s, true, sdot, ns);
+    if (method_ != SensitivityMethod::Tape) return directional(t, y, s, true, sdot, ns);
+    // A replay of the current tape if it is valid at (t, y), else a new tape recorded here.
+    std::vector<double> f;
+    doubleRhs(t, y, f);
+    if (tape_.replay(y, f.data(), s, true, sdot, ns)) return;
+    tape_.record(d_, t);
+    if (!tape_.replay(y, f.data(), s, true, sdot, ns))
+      throw NumericalError(t, "the ADOL-C tape recorded at this state does not reproduce its double evaluation");
   }
 
   // Directional derivatives of ẏ = f(t, y; b): out_j = (∂f/∂y) s_j (+ ∂f/∂b_j when
@@ -177,6 +184,13 @@ class SensitivityOde : public MultibodyOde {
   SensitivityMethod method_;
   std::vector<AD> zi_, zdi_;
   std::vector<std::vector<double>> seeds_, cols_;
+  SensitivityResult& out_;
+  TapedRhs tape_;
+
+  void doubleRhs(double t, const double* y, std::vector<double>& f) {
+    f.resize(static_cast<size_t>(size()));
+    MultibodyOde::rhs(t, y, f.data());
+  }
 };
 
 // Records d(channel)/d(parameter) at every output.
@@ -187,7 +201,7 @@ class SensitivityHooks : public SimulationHooks {
       : m_(m), params_(std::move(params)), out_(out), equilibrium_(equilibrium), method_(method) {}
 
   std::unique_ptr<MultibodyOde> makeOde(Data<double>& d, const SolverOptions& so) override {
-    auto ode = std::make_unique<SensitivityOde>(d, so, params_, method_);
+    auto ode = std::make_unique<SensitivityOde>(d, so, params_, method_, out_);
     ode_ = ode.get();
     return ode;
   }

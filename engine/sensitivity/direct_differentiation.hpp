@@ -18,6 +18,9 @@ struct SensitivityResult {
   // channels[j][c]: d(channel c)/d(parameter j) for the channels named in `names`.
   std::vector<std::string> names, units;
   std::vector<std::vector<std::vector<double>>> values;  // [param][channel][sample]
+  // SensitivityMethod::Tape: tapes recorded, right-hand sides from a replay, replays rejected
+  // (a changed branch: the tape was recorded again).
+  long tapes = 0, tape_replays = 0, tape_rejections = 0;
   const std::vector<double>* find(size_t param_pos, const std::string& channel) const;
 };
 
@@ -28,7 +31,11 @@ struct SensitivityResult {
 //     z̈_i (no dense linear algebra in AD scalars; M̂'s factor reused from the double run).
 //   FullAD: ADOL-C through the whole evaluation, mass matrix and Cholesky solve included (for
 //     cross-checks; several times slower).
-enum class SensitivityMethod { ImplicitDynamics, FullAD };
+//   Tape: the sensitivity right-hand side from ADOL-C tapes of the whole evaluation replayed in
+//     vector forward mode (fov_forward), recorded again whenever a branch changed (taped_rhs.hpp);
+//     the Newton Jacobian and the channel derivatives at the outputs come from the traceless
+//     ImplicitDynamics evaluation. For cross-checks: measured slower than traceless.
+enum class SensitivityMethod { ImplicitDynamics, FullAD, Tape };
 
 // Parameter indices from names: empty or "design": the design parameters (those not marked
 // "design": false in the model file); "all": every parameter. InputError on unknown names.

@@ -131,6 +131,20 @@ TEST(ModelLoader, NegativeSpringStiffnessAndBadDamperTable) {
   expectError(d, {"/forces/0/damper_table/1/1", "must not decrease"});
 }
 
+TEST(ModelLoader, KneeDamperChecksItsSmoothingBand) {
+  json d = pendulum();
+  d["forces"] = json::array({{{"type", "spring_damper"}, {"body_a", "ground"}, {"point_a", {0, 1, 0}},
+                              {"body_b", "bob"}, {"point_b", {1, 0, 0}},
+                              {"damper", {{"c1", 2.0}, {"c2", 1.0}, {"c3", 1.0}, {"c4", 0.5}, {"v11", 0.01},
+                                          {"v22", -0.01}, {"smoothing", -0.002}}}}});
+  expectError(d, {"/forces/0/damper/smoothing", "velocity >= 0 [m/s]"});
+  d["forces"][0]["damper"]["smoothing"] = "$band";
+  expectError(d, {"/forces/0/damper/smoothing", "band"});  // unknown parameter
+  d["parameters"]["band"] = {{"value", 0.004}, {"unit", "m/s"}};
+  const Model m = buildModel(d, "model.json");
+  EXPECT_EQ(m.forces[0].knee_smoothing.param, m.findParameter("band"));
+}
+
 TEST(ModelLoader, LoopThatCannotBeClosed) {
   // A four-bar assembled at its reference configuration, but with an initial crank angle (90°)
 // at which the coupler (1 m) and rocker (2.24 m) cannot reach: assembly must fail clearly.

@@ -29,51 +29,40 @@ struct CvodesIntegrator::Impl {
   long reinits = 0;
   std::string last_rhs_error, last_cvodes_message;
 
-  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  // Runs a user callback for CVODES: a NumericalError is recoverable (CVODES retries with a
+  // smaller step), any other exception fatal; the message is kept for the failure report.
+  template <class F>
+  static int guarded(void* user, F&& f) {
     auto* self = static_cast<Impl*>(user);
     try {
-      self->sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+      f(*self);
       return 0;
     } catch (const NumericalError& e) {
       self->last_rhs_error = e.what();
-      return 1;  // recoverable: CVODES retries with a smaller step
+      return 1;
     } catch (const std::exception& e) {
       self->last_rhs_error = e.what();
       return -1;
     }
   }
+  static int rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+    return guarded(user, [&](Impl& self) { self.sys->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)); });
+  }
   static int sensRhs(int Ns, sunrealtype t, N_Vector y, N_Vector ydot, N_Vector* yS, N_Vector* ySdot,
                      void* user, N_Vector, N_Vector) {
-    auto* self = static_cast<Impl*>(user);
     std::vector<const double*> s(static_cast<size_t>(Ns));
     std::vector<double*> sd(static_cast<size_t>(Ns));
     for (int j = 0; j < Ns; ++j) {
       s[static_cast<size_t>(j)] = N_VGetArrayPointer(yS[j]);
       sd[static_cast<size_t>(j)] = N_VGetArrayPointer(ySdot[j]);
     }
-    try {
-      self->sys->sensitivityRhs(Ns, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), s.data(), sd.data());
-      return 0;
-    } catch (const NumericalError& e) {
-      self->last_rhs_error = e.what();
-      return 1;
-    } catch (const std::exception& e) {
-      self->last_rhs_error = e.what();
-      return -1;
-    }
+    return guarded(user, [&](Impl& self) {
+      self.sys->sensitivityRhs(Ns, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), s.data(), sd.data());
+    });
   }
   static int jac(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) {
-    auto* self = static_cast<Impl*>(user);
-    try {
-      self->sys->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J));  // column-major, n × n
-      return 0;
-    } catch (const NumericalError& e) {
-      self->last_rhs_error = e.what();
-      return 1;
-    } catch (const std::exception& e) {
-      self->last_rhs_error = e.what();
-      return -1;
-    }
+    // Column-major, n × n.
+    return guarded(user, [&](Impl& self) { self.sys->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J)); });
   }
   static void errHandler(int, const char*, const char* function, char* msg, void* user) {
     auto* self = static_cast<Impl*>(user);

@@ -1,7 +1,6 @@
 #include "engine/sensitivity/direct_differentiation.hpp"
 
 #include <cstdio>
-#include <cstdlib>
 #include <type_traits>
 
 #include "engine/core/adolc_eigen.hpp"

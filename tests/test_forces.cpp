@@ -122,6 +122,45 @@ TEST_F(KneeDamper, BlendIsTwiceContinuouslyDifferentiable) {
   }
 }
 
+// The band is a parameter like the others: ADOL-C's derivative of the force with respect to it
+// (and to a knee) against central differences, inside the bands.
+TEST_F(KneeDamper, DerivativesWithRespectToBandAndKnee) {
+  Model m;
+  for (const char* n : {"band", "v11"}) {
+    Parameter p;
+    p.name = n;
+    m.parameters.push_back(p);
+  }
+  m.parameters[0].value = 0.004;
+  m.parameters[1].value = 0.01;
+  ForceElement e = damper(0.0);
+  e.knee_smoothing.param = 0;
+  e.v11.param = 1;
+  auto force = [&](double band, double v11, double v) {
+    Model mm = m;
+    mm.parameters[0].value = band;
+    mm.parameters[1].value = v11;
+    const Data<double> d(mm);
+    return kneeDamper(d, e, v);
+  };
+  adtl::setNumDir(2);  // no traceless adouble is alive here; they all die before it is set back
+  {
+    Data<adtl::adouble> a(m);
+    a.params[0].setADValue(0, 1.0);
+    a.params[1].setADValue(1, 1.0);
+    for (double v : {-0.0113, -0.002, 0.0017, 0.0093, 0.0121}) {
+      const adtl::adouble f = kneeDamper(a, e, adtl::adouble(v));
+      const double h = 1e-7;
+      const double d_band = (force(0.004 + h, 0.01, v) - force(0.004 - h, 0.01, v)) / (2 * h);
+      const double d_v11 = (force(0.004, 0.01 + h, v) - force(0.004, 0.01 - h, v)) / (2 * h);
+      EXPECT_NEAR(f.getADValue(0), d_band, 1e-5 * std::abs(d_band) + 1e-3) << "v = " << v;
+      EXPECT_NEAR(f.getADValue(1), d_v11, 1e-5 * std::abs(d_v11) + 1e-3) << "v = " << v;
+    }
+    EXPECT_GT(std::abs(kneeDamper(a, e, adtl::adouble(0.0093)).getADValue(0)), 1.0);  // the band acts there
+  }
+  adtl::setNumDir(1);
+}
+
 TEST_F(KneeDamper, BandIsNarrowedToHalfTheSmallerKnee) {
   const Data<double> d(model);
   // A band wider than the knees allow is cut to 0.005 m/s: the curve is sharp at 0.0051.

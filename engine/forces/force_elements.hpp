@@ -49,17 +49,21 @@ S kneeDamper(const Data<S>& d, const ForceElement& e, const S& v) {
   const double vv = value(v);
   const S c1 = d.val(e.c1), c2 = d.val(e.c2), c3 = d.val(e.c3), c4 = d.val(e.c4);
   const S v11 = d.val(e.v11), v22 = d.val(e.v22);
-  const double eps = std::min({value(d.val(e.knee_smoothing)), 0.5 * value(v11), -0.5 * value(v22)});
-  if (eps > 0) {
+  // The band (a parameter like the others: its derivatives are kept), narrowed on its value.
+  S eps = d.val(e.knee_smoothing);
+  if (0.5 * value(v11) < value(eps)) eps = S(0.5 * v11);
+  if (-0.5 * value(v22) < value(eps)) eps = S(-0.5 * v22);
+  const double ev = value(eps);
+  if (ev > 0) {
     auto blend = [&](const S& vk, const S& fk, const S& cl, const S& cr) -> S {
       const S x = (v - vk) / eps;
       const S x2 = x * x;
       const S sigma = 0.5 + x * (15.0 - x2 * (10.0 - 3.0 * x2)) / 16.0;
       return fk + (v - vk) * (cl + (cr - cl) * sigma);
     };
-    if (std::abs(vv) < eps) return blend(S(0), S(0), c3, c1);
-    if (std::abs(vv - value(v11)) < eps) return blend(v11, S(c1 * v11), c1, c2);
-    if (std::abs(vv - value(v22)) < eps) return blend(v22, S(c3 * v22), c4, c3);
+    if (std::abs(vv) < ev) return blend(S(0), S(0), c3, c1);
+    if (std::abs(vv - value(v11)) < ev) return blend(v11, S(c1 * v11), c1, c2);
+    if (std::abs(vv - value(v22)) < ev) return blend(v22, S(c3 * v22), c4, c3);
   }
   if (vv >= 0) return vv <= value(v11) ? S(c1 * v) : S(c1 * v11 + c2 * (v - v11));
   return vv >= value(v22) ? S(c3 * v) : S(c3 * v22 + c4 * (v - v22));

@@ -126,38 +126,11 @@ nlohmann::json fourBar(int N) {
 
 // One RHS evaluation as CVODES makes it, at the assembled initial state.
 void benchRhs(benchmark::State& state, const camber::Model* m) {
-  camber::Data<double> d(*m);
   camber::PartitionInfo info;
-  try {
-    info = camber::assemble(d);
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  camber::MultibodyOde ode(d, camber::SolverOptions{});
-  std::vector<double> y;
-  ode.stateVector(y);
-  std::vector<double> ydot(y.size(), 0.0);
-  const double t = d.t;
-  try {
-    ode.rhs(t, y.data(), ydot.data());  // warm-up (workspace allocation, caches)
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(y.data());
-    ode.rhs(t, y.data(), ydot.data());
-    benchmark::DoNotOptimize(ydot.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["bodies"] = static_cast<double>(m->bodies.size());
-  state.counters["coords"] = m->nq();
+  if (!camber::bench::benchRhsAt(state, *m, [&info](camber::Data<double>& d) { info = camber::assemble(d); })) return;
   state.counters["rows"] = m->ncons();
   state.counters["rank"] = info.rank;
   state.counters["dof"] = info.dof();
-  state.counters["newton_it"] = d.newton_iterations;
 }
 
 void benchRhsIntegrated(benchmark::State& state, const camber::Model* m, RunSpec run) {

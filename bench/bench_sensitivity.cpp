@@ -180,15 +180,15 @@ void benchMethods(benchmark::State& state, const Case* c, camber::SensitivityMet
           camber::simulateWithSensitivities(c->model, c->options, c->params, camber::SensitivityMethod::ImplicitDynamics);
       const double w_implicit = seconds(w0);
       w0 = std::chrono::steady_clock::now();
-      const camber::SensitivityResult full = camber::simulateWithSensitivities(c->model, c->options, c->params, other);
-      const double w_full = seconds(w0);
-      state.SetIterationTime(w_full);
+      const camber::SensitivityResult other_run = camber::simulateWithSensitivities(c->model, c->options, c->params, other);
+      const double w_other = seconds(w0);
+      state.SetIterationTime(w_other);
       double worst = 0;
       for (size_t j = 0; j < c->params.size(); ++j)
         for (size_t k = 0; k < implicit.names.size(); ++k) {
           if (implicit.names[k].rfind("q.", 0) != 0) continue;
           const std::vector<double>& a = implicit.values[j][k];
-          const std::vector<double>* b = full.find(j, implicit.names[k]);
+          const std::vector<double>* b = other_run.find(j, implicit.names[k]);
           if (!b || b->size() != a.size()) throw std::runtime_error("the two methods' channels differ");
           double scale = 0, diff = 0;
           for (size_t i = 0; i < a.size(); ++i) {
@@ -199,15 +199,15 @@ void benchMethods(benchmark::State& state, const Case* c, camber::SensitivityMet
           if (b_abs * scale >= 1e-6) worst = std::max(worst, diff / scale);
         }
       state.counters["implicit_s"] = w_implicit;
-      state.counters["other_s"] = w_full;
-      state.counters["other_over_implicit"] = w_full / w_implicit;
-      state.counters["ratio_to_plain"] = w_full / plainSeconds(c);
+      state.counters["other_s"] = w_other;
+      state.counters["other_over_implicit"] = w_other / w_implicit;
+      state.counters["ratio_to_plain"] = w_other / plainSeconds(c);
       state.counters["implicit_ratio_to_plain"] = w_implicit / plainSeconds(c);
       state.counters["steps_implicit"] = static_cast<double>(implicit.simulation.stats.steps);
-      state.counters["steps_other"] = static_cast<double>(full.simulation.stats.steps);
+      state.counters["steps_other"] = static_cast<double>(other_run.simulation.stats.steps);
       if (other == camber::SensitivityMethod::Tape) {
-        state.counters["tapes"] = static_cast<double>(full.tapes);
-        state.counters["tape_replays"] = static_cast<double>(full.tape_replays);
+        state.counters["tapes"] = static_cast<double>(other_run.tapes);
+        state.counters["tape_replays"] = static_cast<double>(other_run.tape_replays);
       }
       state.counters["max_rel_diff_q"] = worst;
     }

@@ -43,6 +43,37 @@ class TimedOde : public camber::OdeSystem {
 // Prepares the state a stage benchmark evaluates at (assembled, or in equilibrium, ...).
 using Prepare = std::function<void(camber::Data<double>&)>;
 
+// One RHS evaluation as CVODES makes it, at the state `prepare` leaves (assembled, in
+// equilibrium, ...). Sets the bodies / coords / states / newton_it counters; returns false
+// (after SkipWithError) when the preparation or the warm-up evaluation fails.
+inline bool benchRhsAt(benchmark::State& state, const camber::Model& m, const Prepare& prepare) {
+  camber::Data<double> d(m);
+  try {
+    prepare(d);
+    camber::MultibodyOde ode(d, camber::SolverOptions{});
+    std::vector<double> y;
+    ode.stateVector(y);
+    std::vector<double> ydot(y.size(), 0.0);
+    const double t = d.t;
+    ode.rhs(t, y.data(), ydot.data());  // warm-up (workspace allocation, caches)
+    for (auto _ : state) {
+      benchmark::DoNotOptimize(y.data());
+      ode.rhs(t, y.data(), ydot.data());
+      benchmark::DoNotOptimize(ydot.data());
+      benchmark::ClobberMemory();
+    }
+    state.SetItemsProcessed(state.iterations());
+    state.counters["bodies"] = static_cast<double>(m.bodies.size());
+    state.counters["coords"] = m.nq();
+    state.counters["states"] = static_cast<double>(y.size());
+    state.counters["newton_it"] = d.newton_iterations;
+    return true;
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return false;
+  }
+}
+
 // The stages of one RHS evaluation separately (where the time goes), on the assembled state.
 // Every stage is idempotent there, so it can be repeated on its own.
 enum class Stage { PositionKinematics, Constraints, DependentLu, Velocity, Bias, Forces, Dynamics };

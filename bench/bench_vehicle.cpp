@@ -49,30 +49,7 @@ void startState(camber::Data<double>& d, const camber::Maneuver& man) {
 }
 
 void benchRhs(benchmark::State& state, const Case* c) {
-  camber::Data<double> d(c->model);
-  try {
-    startState(d, c->maneuver);
-  } catch (const std::exception& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  camber::MultibodyOde ode(d, camber::SolverOptions{});
-  std::vector<double> y;
-  ode.stateVector(y);
-  std::vector<double> ydot(y.size(), 0.0);
-  const double t = d.t;
-  ode.rhs(t, y.data(), ydot.data());
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(y.data());
-    ode.rhs(t, y.data(), ydot.data());
-    benchmark::DoNotOptimize(ydot.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["bodies"] = static_cast<double>(c->model.bodies.size());
-  state.counters["coords"] = c->model.nq();
-  state.counters["states"] = static_cast<double>(y.size());
-  state.counters["newton_it"] = d.newton_iterations;
+  camber::bench::benchRhsAt(state, c->model, [c](camber::Data<double>& d) { startState(d, c->maneuver); });
 }
 
 void benchRhsIntegrated(benchmark::State& state, const Case* c) {

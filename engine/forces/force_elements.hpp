@@ -2,7 +2,6 @@
 // Force stage: gravity and the model's force elements, as Cartesian body forces
 // F_b = [f; n_O] (force, moment about the ground origin; a force f at point P adds [f; P × f])
 // and generalized forces on joint coordinates. Templated on the scalar.
-#include <algorithm>
 #include <cmath>
 
 #include "engine/core/scalar.hpp"

@@ -94,8 +94,8 @@ void positionKinematics(Data<S>& d) {
       const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
       const Eigen::Vector3d& r = nd.point;
       d.R[k] = Rp * Rot;
-      d.p[k] = pp + timesConstant(Rp, r) - timesConstant(d.R[k], r);
-      const Vec3<S> rg = timesConstant(Rp, r) + pp;
+      const Vec3<S> rg = timesConstant(Rp, r) + pp;  // the joint point in ground
+      d.p[k] = rg - timesConstant(d.R[k], r);
       d.b[k] << rg.cross(u), u;  // b = [r × u; u]
     } else {
       d.R[k] = Rp;

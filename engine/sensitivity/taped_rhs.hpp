@@ -29,7 +29,6 @@ class TapedRhs {
 
   // Record at the state of `d` (evaluated in double at time t: dependent coordinates converged).
   void record(const Data<double>& d, double t);
-  bool recorded() const { return recorded_; }
   // Derivatives along [s_j; e_j] (e_j only when seed_params) at y, for the first ns directions:
   // sdot[j] = [s_j(ż part); dz̈_i; dẋ_c]. f is the double ẏ at y. Returns false (sdot untouched)
   // when the tape is not valid at y (see above).

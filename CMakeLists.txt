@@ -10,6 +10,7 @@ endif()
 
 option(CAMBER_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CAMBER_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(CAMBER_BUILD_GUI "Build the Qt libraries (charts, report) and tools" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -17,6 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(SUNDIALS REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ADOLC REQUIRED IMPORTED_TARGET adolc)
+pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 find_package(Boost REQUIRED)
 
 # Warnings apply to Camber's own targets only (third-party headers are SYSTEM).
@@ -24,6 +26,10 @@ set(CAMBER_WARNINGS -Wall -Wextra -Wpedantic)
 
 add_subdirectory(engine)
 add_subdirectory(app)
+if(CAMBER_BUILD_GUI)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets Charts Svg)
+  add_subdirectory(gui)
+endif()
 if(CAMBER_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

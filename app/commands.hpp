@@ -17,6 +17,7 @@ void registerSensitivity(CLI::App& app);
 void registerEvaluate(CLI::App& app);
 void registerFdStudy(CLI::App& app);
 void registerTire(CLI::App& app);
+void registerRun(CLI::App& app);
 
 // The ranking of the paper's Table 2 as a printed table (cmd_sensitivity.cpp).
 void printRanking(const std::string& title, const std::vector<RankEntry>& rank);

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   camber::app::registerEvaluate(app);
   camber::app::registerFdStudy(app);
   camber::app::registerTire(app);
+  camber::app::registerRun(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,4 +9,4 @@ target_compile_options(camber_engine PRIVATE ${CAMBER_WARNINGS})
 target_link_libraries(camber_engine PUBLIC
   Eigen3::Eigen nlohmann_json::nlohmann_json
   SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-  PkgConfig::ADOLC Boost::headers)
+  PkgConfig::ADOLC PkgConfig::NLOPT Boost::headers)

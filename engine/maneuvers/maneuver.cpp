@@ -6,9 +6,10 @@
 
 namespace camber {
 
-Maneuver loadManeuver(const std::string& path) {
-  const nlohmann::json doc = JsonIn::parseFile(path);
-  const JsonIn j(doc, path);
+Maneuver loadManeuver(const std::string& path) { return parseManeuver(JsonIn::parseFile(path), path, ""); }
+
+Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const std::string& pointer) {
+  const JsonIn j(doc, path, pointer);
   j.allowKeys({"name", "description", "type", "speed", "t_end", "dt_out", "steering", "transient", "road",
                "bumps", "integrator"});
   Maneuver m;
@@ -23,7 +24,7 @@ Maneuver loadManeuver(const std::string& path) {
   if (m.speed < 0) j["speed"].fail("speed must not be negative [m/s]");
   m.t_end = j["t_end"].positive();
   m.dt_out = j.has("dt_out") ? j["dt_out"].positive() : 0.01;
-  if (j.has("road")) m.road = parseRoadJson(j["road"].json(), path, "/road");
+  if (j.has("road")) m.road = parseRoadJson(j["road"].json(), path, pointer + "/road");
   if (j.has("integrator")) {
     const JsonIn in = j["integrator"];
     in.allowKeys({"rtol", "atol", "max_step"});
@@ -60,7 +61,7 @@ Maneuver loadManeuver(const std::string& path) {
     if (count != std::floor(count)) b["count"].fail("expected a whole number of bump pairs");
     if (sp <= len) b["spacing"].fail("bumps overlap: spacing must exceed the bump length [m]");
     for (int i = 0; i < static_cast<int>(count); ++i) m.road.bumps.push_back(SpeedBump{x0 + i * sp, len, h});
-    validateRoad(m.road, path, "/bumps");
+    validateRoad(m.road, path, pointer + "/bumps");
   }
   return m;
 }

@@ -4,6 +4,8 @@
 // steering driver, controller target speed) and sets the run's times and tolerances.
 #include <string>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "engine/integration/simulation.hpp"
 
 namespace camber {
@@ -22,6 +24,9 @@ struct Maneuver {
 
 // Load and validate (InputError naming the file and JSON pointer).
 Maneuver loadManeuver(const std::string& path);
+// The same from a parsed document (a project's inline maneuver): errors name `file` and JSON
+// pointers below `pointer`.
+Maneuver parseManeuver(const nlohmann::json& doc, const std::string& file, const std::string& pointer);
 
 // The model as the maneuver drives it: road, steering function, controller targets.
 Model applyManeuver(const Model& vehicle, const Maneuver& man);

@@ -201,17 +201,7 @@ void printSummary(const nlohmann::json& r) {
 
 }  // namespace
 
-void registerRun(CLI::App& app) {
-  auto* cmd = app.add_subcommand("run", "Run a project's studies (sweep, optimize, pareto, multistart, sensitivity) and write its report");
-  static std::string file, out;
-  static int jobs = 0;
-  static bool resume = false, no_report = false;
-  cmd->add_option("project", file, "Project file (JSON, format camber-project/1; docs/projects.md)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--out", out, "Output folder (default: next to the project, PROJECT.results/)");
-  cmd->add_option("--jobs", jobs, "Worker processes for independent points (default: all cores)")->check(CLI::Range(1, 1024));
-  cmd->add_flag("--resume", resume, "Continue an interrupted run from the journal in the output folder");
-  cmd->add_flag("--no-report", no_report, "Write results.json and the CSV tables only (no figures, no index.html)");
-  cmd->callback([] {
+std::string runBatch(const std::string& file, const std::string& out, int jobs, bool resume, bool no_report) {
     const Project p = loadProject(file);
     std::string dir = out;
     if (dir.empty()) dir = (fs::path(p.file).parent_path() / (fs::path(p.file).stem().string() + ".results")).string();
@@ -233,12 +223,26 @@ void registerRun(CLI::App& app) {
     std::printf("Results: %s/results.json", dir.c_str());
     for (const std::string& t : tables) std::printf(", %s", fs::path(t).filename().c_str());
     std::printf("\n");
+    std::string index;
     if (!no_report && (p.figures || p.html)) {
-      const std::string index = writeReportFor(results, dir);
+      index = writeReportFor(results, dir);
       if (!index.empty()) std::printf("Report: %s\n", index.c_str());
     }
     std::fflush(stdout);
-  });
+    return index;
+}
+
+void registerRun(CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "Run a project's studies (sweep, optimize, pareto, multistart, sensitivity) and write its report");
+  static std::string file, out;
+  static int jobs = 0;
+  static bool resume = false, no_report = false;
+  cmd->add_option("project", file, "Project file (JSON, format camber-project/1; docs/projects.md)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--out", out, "Output folder (default: next to the project, PROJECT.results/)");
+  cmd->add_option("--jobs", jobs, "Worker processes for independent points (default: all cores)")->check(CLI::Range(1, 1024));
+  cmd->add_flag("--resume", resume, "Continue an interrupted run from the journal in the output folder");
+  cmd->add_flag("--no-report", no_report, "Write results.json and the CSV tables only (no figures, no index.html)");
+  cmd->callback([] { runBatch(file, out, jobs, resume, no_report); });
 }
 
 }  // namespace camber::app

@@ -197,14 +197,26 @@ void registerEquilibrium(CLI::App& app) {
 void registerStudy(CLI::App& app) {
   auto* cmd = app.add_subcommand("study", "Camber's main job: the coach through both maneuvers, then the benchmark table");
   static std::string coach = "models/coach/coach.json", maneuvers = "models/maneuvers", bench = "models/benchmarks";
+  static std::string project = "models/projects/quickstart.json", report = "camber-study-report";
   static bool no_sens = false;
   cmd->add_flag("--no-sensitivities", no_sens, "Skip the sensitivity analysis (ranking tables, objectives)");
   cmd->add_option("--coach", coach, "Vehicle model")->capture_default_str();
   cmd->add_option("--maneuvers", maneuvers, "Folder with step-steer.json and speed-bumps.json")->capture_default_str();
   cmd->add_option("--benchmarks", bench, "Folder with benchmark mechanisms (empty: skip)")->capture_default_str();
+  cmd->add_option("--project", project, "Project run last, with its report (empty: skip)")->capture_default_str();
+  cmd->add_option("--report", report, "Folder of that project's results and report (started afresh)")->capture_default_str();
   cmd->callback([] {
     if (!coach.empty()) coachStudy(coach, maneuvers, !no_sens);
     if (!bench.empty()) benchmarkStudy(bench);
+    if (!project.empty()) {
+      std::printf("\n== Optimisation: %s (camber run; report in %s/) ==\n", project.c_str(), report.c_str());
+      std::fflush(stdout);
+      // The demo starts afresh: an earlier journal of this folder is removed (its results and
+      // report are replaced atomically at the end).
+      std::error_code ec;
+      std::filesystem::remove(report + "/journal.jsonl", ec);
+      runBatch(project, report, 0, false, false);
+    }
   });
 }
 

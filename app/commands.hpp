@@ -19,6 +19,10 @@ void registerFdStudy(CLI::App& app);
 void registerTire(CLI::App& app);
 void registerRun(CLI::App& app);
 
+// camber run's work (cmd_run.cpp): loads the project, runs it into `out` (default beside the
+// project), writes results.json, the CSV tables and the report; returns the index.html path.
+std::string runBatch(const std::string& project, const std::string& out, int jobs, bool resume, bool no_report);
+
 // The ranking of the paper's Table 2 as a printed table (cmd_sensitivity.cpp).
 void printRanking(const std::string& title, const std::vector<RankEntry>& rank);
 

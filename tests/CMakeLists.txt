@@ -23,3 +23,4 @@ foreach(src ${CAMBER_TEST_SOURCES})
 endforeach()
 # The command-line tests run the real executable.
 add_dependencies(test_cli camber)
+add_dependencies(test_batch camber)

@@ -89,7 +89,10 @@ struct Session {
 
 std::string xKey(const std::vector<double>& x) {
   std::string s;
-  for (double v : x) s += (s.empty() ? "" : ",") + nlohmann::json(v).dump();
+  for (double v : x) {
+    if (!s.empty()) s += ',';
+    s += nlohmann::json(v).dump();
+  }
   return s;
 }
 

@@ -1,0 +1,157 @@
+// `camber run` as a user runs it on the coach: files written, a run killed part-way and resumed
+// gives the results of an uninterrupted run, --jobs 1 and --jobs 2 give the same numbers, and bad
+// input exits 2 with the file and what was expected.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCamber = std::string(CAMBER_BINARY_DIR) + "/app/camber";
+const std::string kModels = std::string(CAMBER_SOURCE_DIR) + "/models/";
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = kCamber + " " + args + " 2>&1";
+  CliRun r{0, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// A small coach study: a short step steer (inline) and a 6-point sweep of l0_f, l0_r around the
+// initial design (bounds 0.9-1.1 x, where every design has an equilibrium).
+std::string writeProject(const std::string& dir) {
+  fs::create_directories(dir);
+  nlohmann::json steer = nlohmann::json::parse(readFile(kModels + "maneuvers/step-steer.json"));
+  steer["t_end"] = 3.5;
+  steer["transient"] = {{"t0", 1.0}, {"t1", 1.5}};
+  const nlohmann::json p = {
+      {"format", "camber-project/1"},
+      {"name", "batch test"},
+      {"model", kModels + "coach/coach.json"},
+      {"maneuvers", {{{"inline", steer}}}},
+      {"design", {{"parameters", {"l0_f", "l0_r"}}, {"default_bounds", {0.9, 1.1}}}},
+      {"studies", {{{"kind", "sweep"}, {"name", "map"}, {"points", 6}}}},
+      {"outputs", {{"figures", false}, {"html", false}}}};
+  const std::string path = dir + "/project.json";
+  std::ofstream(path) << p.dump(1);
+  return path;
+}
+
+// results.json without what legitimately differs between runs (times, jobs, counts of what this
+// process computed).
+nlohmann::json comparable(const std::string& file) {
+  nlohmann::json j = nlohmann::json::parse(readFile(file));
+  std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& v) {
+    if (v.is_object()) {
+      for (const char* k : {"seconds", "jobs", "evaluations_computed", "simulations"}) v.erase(k);
+      for (auto& [k, x] : v.items()) strip(x);
+    } else if (v.is_array()) {
+      for (auto& x : v) strip(x);
+    }
+  };
+  strip(j);
+  return j;
+}
+
+long evaluationLines(const std::string& journal) {
+  std::ifstream in(journal);
+  long n = 0;
+  for (std::string l; std::getline(in, l);) n += l.rfind("{\"evaluation\"", 0) == 0;
+  return n;
+}
+
+TEST(Batch, KilledRunResumesToTheResultsOfAnUninterruptedOne) {
+  const std::string base = ::testing::TempDir() + "/camber-batch";
+  fs::remove_all(base);
+  const std::string project = writeProject(base);
+
+  // Uninterrupted, two worker processes.
+  const CliRun full = run("run " + project + " --out " + base + "/full --jobs 2");
+  ASSERT_EQ(full.code, 0) << full.out;
+  for (const char* f : {"results.json", "map.csv", "journal.jsonl"}) EXPECT_TRUE(fs::exists(base + "/full/" + f)) << f;
+  const nlohmann::json ref = comparable(base + "/full/results.json");
+  EXPECT_EQ(ref["studies"][0]["counts"]["total"], 6);
+  EXPECT_EQ(ref["studies"][0]["counts"]["ok"], 6) << "every design in the small box has an equilibrium";
+
+  // Killed (SIGKILL, no chance to clean up) once some evaluations are journaled, then resumed
+  // with one process.
+  const std::string out = base + "/killed";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    freopen("/dev/null", "w", stdout);
+    freopen("/dev/null", "w", stderr);
+    execl(kCamber.c_str(), kCamber.c_str(), "run", project.c_str(), "--out", out.c_str(), "--jobs", "1", nullptr);
+    _exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (evaluationLines(out + "/journal.jsonl") < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  EXPECT_FALSE(fs::exists(out + "/results.json")) << "killed before the end: no results yet";
+  const long journaled = evaluationLines(out + "/journal.jsonl");
+  EXPECT_GE(journaled, 3);
+  const long total = evaluationLines(base + "/full/journal.jsonl");  // the initial design and the points
+  EXPECT_LT(journaled, total);
+
+  // Without --resume the journal is refused (exit 2, says what to do).
+  const CliRun again = run("run " + project + " --out " + out);
+  EXPECT_EQ(again.code, 2) << again.out;
+  EXPECT_NE(again.out.find("--resume"), std::string::npos) << again.out;
+
+  const CliRun resumed = run("run " + project + " --out " + out + " --jobs 1 --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("resuming from"), std::string::npos) << resumed.out;
+  // Same numbers as the uninterrupted two-process run, to the last digit.
+  EXPECT_EQ(comparable(out + "/results.json").dump(), ref.dump());
+  // The killed run's points were not computed again: the journal holds each design once.
+  EXPECT_EQ(evaluationLines(out + "/journal.jsonl"), total);
+}
+
+TEST(Batch, BadProjectsExitTwoWithTheFileAndNothingWritten) {
+  const std::string base = ::testing::TempDir() + "/camber-batch-bad";
+  fs::remove_all(base);
+  fs::create_directories(base);
+  const std::string path = base + "/bad.json";
+  std::ofstream(path) << R"({"format": "camber-project/1", "model": "missing.json", "maneuvers": [], "design": {}, "studies": []})";
+  const CliRun r = run("run " + path);
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find(path), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/model"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(base + "/bad.results")) << "nothing is created for a project that does not load";
+  const CliRun none = run("run " + base + "/nowhere.json");
+  EXPECT_NE(none.code, 0);
+}
+
+}  // namespace

@@ -202,34 +202,40 @@ void printSummary(const nlohmann::json& r) {
 }  // namespace
 
 std::string runBatch(const std::string& file, const std::string& out, int jobs, bool resume, bool no_report) {
-    const Project p = loadProject(file);
-    std::string dir = out;
-    if (dir.empty()) dir = (fs::path(p.file).parent_path() / (fs::path(p.file).stem().string() + ".results")).string();
+  const Project p = loadProject(file);
+  // Under mpirun every rank runs this (SPMD); rank 0 alone writes, prints and journals.
+  const bool mpi = mpiSize() > 1, root = mpiRank() == 0;
+  std::string dir = out;
+  if (dir.empty()) dir = (fs::path(p.file).parent_path() / (fs::path(p.file).stem().string() + ".results")).string();
+  if (root) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) throw InputError(dir, "--out", "cannot create the output folder: " + ec.message());
-    const int nj = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-    Journal journal(dir + "/journal.jsonl", p.hash, resume);
-    if (resume && !journal.loaded().empty())
-      std::fprintf(stderr, "camber run: resuming from %zu journal records\n", journal.loaded().size());
-    ConsoleProgress progress;
-    const auto executor = makeExecutor(nj);
-    RunContext ctx{executor.get(), &journal, &progress};
-    nlohmann::json results = runProject(p, ctx);
-    results["jobs"] = nj;
-    writeFileAtomically(dir + "/results.json", [&](std::ostream& o) { o << results.dump(1) << '\n'; });
-    const std::vector<std::string> tables = writeTables(dir, results);
-    printSummary(results);
-    std::printf("Results: %s/results.json", dir.c_str());
-    for (const std::string& t : tables) std::printf(", %s", fs::path(t).filename().c_str());
-    std::printf("\n");
-    std::string index;
-    if (!no_report && (p.figures || p.html)) {
-      index = writeReportFor(results, dir);
-      if (!index.empty()) std::printf("Report: %s\n", index.c_str());
-    }
-    std::fflush(stdout);
-    return index;
+  }
+  const int nj = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  Journal journal(dir + "/journal.jsonl", p.hash, resume, root);
+  if (root && resume && !journal.loaded().empty())
+    std::fprintf(stderr, "camber run: resuming from %zu journal records\n", journal.loaded().size());
+  ConsoleProgress progress;
+  const auto executor = mpi ? makeMpiExecutor() : makeExecutor(nj);
+  RunContext ctx{executor.get(), &journal, root ? &progress : nullptr};
+  nlohmann::json results = runProject(p, ctx);
+  if (!root) return "";
+  results["jobs"] = mpi ? mpiSize() : nj;
+  results["executor"] = mpi ? "mpi" : nj > 1 ? "processes" : "serial";
+  writeFileAtomically(dir + "/results.json", [&](std::ostream& o) { o << results.dump(1) << '\n'; });
+  const std::vector<std::string> tables = writeTables(dir, results);
+  printSummary(results);
+  std::printf("Results: %s/results.json", dir.c_str());
+  for (const std::string& t : tables) std::printf(", %s", fs::path(t).filename().c_str());
+  std::printf("\n");
+  std::string index;
+  if (!no_report && (p.figures || p.html)) {
+    index = writeReportFor(results, dir);
+    if (!index.empty()) std::printf("Report: %s\n", index.c_str());
+  }
+  std::fflush(stdout);
+  return index;
 }
 
 void registerRun(CLI::App& app) {

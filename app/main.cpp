@@ -3,8 +3,17 @@
 
 #include "app/commands.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/study/executor.hpp"
+
+namespace {
+int finish(int code) {
+  camber::mpiFinalize();
+  return code;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
+  camber::mpiInitIfLaunched(&argc, &argv);  // only under mpirun (camber run on a cluster)
   CLI::App app{"Camber: dynamic response optimization of multibody vehicle models (SI units)"};
   app.require_subcommand(1);
   camber::app::registerCheck(app);
@@ -19,16 +28,16 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return finish(app.exit(e));
   } catch (const camber::InputError& e) {
     std::cerr << "camber: error: " << e.what() << '\n';
-    return 2;
+    return finish(2);
   } catch (const camber::NumericalError& e) {
     std::cerr << "camber: numerical failure " << e.what() << '\n';
-    return 3;
+    return finish(3);
   } catch (const std::exception& e) {
     std::cerr << "camber: error: " << e.what() << '\n';
-    return 1;
+    return finish(1);
   }
-  return 0;
+  return finish(0);
 }

@@ -10,3 +10,13 @@ target_link_libraries(camber_engine PUBLIC
   Eigen3::Eigen nlohmann_json::nlohmann_json
   SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
   PkgConfig::ADOLC PkgConfig::NLOPT Boost::headers)
+
+# Clusters: the MPI executor when Open MPI (libopenmpi-dev) is present.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  target_link_libraries(camber_engine PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(camber_engine PUBLIC CAMBER_WITH_MPI=1)
+  message(STATUS "Camber: MPI executor enabled (${MPI_CXX_LIBRARY_VERSION_STRING})")
+else()
+  message(STATUS "Camber: MPI not found, camber run uses worker processes only")
+endif()

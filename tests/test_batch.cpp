@@ -71,7 +71,7 @@ nlohmann::json comparable(const std::string& file) {
   nlohmann::json j = nlohmann::json::parse(readFile(file));
   std::function<void(nlohmann::json&)> strip = [&](nlohmann::json& v) {
     if (v.is_object()) {
-      for (const char* k : {"seconds", "jobs", "evaluations_computed", "simulations"}) v.erase(k);
+      for (const char* k : {"seconds", "jobs", "executor", "evaluations_computed", "simulations"}) v.erase(k);
       for (auto& [k, x] : v.items()) strip(x);
     } else if (v.is_array()) {
       for (auto& x : v) strip(x);
@@ -138,6 +138,31 @@ TEST(Batch, KilledRunResumesToTheResultsOfAnUninterruptedOne) {
   // The killed run's points were not computed again: the journal holds each design once.
   EXPECT_EQ(evaluationLines(out + "/journal.jsonl"), total);
 }
+
+#ifdef CAMBER_WITH_MPI
+TEST(Batch, MpiRanksGiveTheNumbersOfOneProcess) {
+  const std::string base = ::testing::TempDir() + "/camber-batch-mpi";
+  fs::remove_all(base);
+  const std::string project = writeProject(base);
+  const CliRun one = run("run " + project + " --out " + base + "/one --jobs 1");
+  ASSERT_EQ(one.code, 0) << one.out;
+  // Two ranks on this machine (as root mpirun needs --allow-run-as-root; --oversubscribe on 2 cores).
+  const std::string mpirun = "mpirun --allow-run-as-root --oversubscribe -n 2 " + kCamber + " run " + project + " --out " + base +
+                             "/mpi 2>&1";
+  FILE* p = popen(mpirun.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
+  const nlohmann::json mpi = nlohmann::json::parse(readFile(base + "/mpi/results.json"));
+  EXPECT_EQ(mpi["executor"], "mpi");
+  EXPECT_EQ(mpi["jobs"], 2);
+  EXPECT_EQ(comparable(base + "/mpi/results.json").dump(), comparable(base + "/one/results.json").dump());
+  // Rank 0 alone journals: every design once.
+  EXPECT_EQ(evaluationLines(base + "/mpi/journal.jsonl"), evaluationLines(base + "/one/journal.jsonl"));
+}
+#endif
 
 TEST(Batch, BadProjectsExitTwoWithTheFileAndNothingWritten) {
   const std::string base = ::testing::TempDir() + "/camber-batch-bad";

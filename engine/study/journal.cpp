@@ -10,7 +10,7 @@
 
 namespace camber {
 
-Journal::Journal(std::string path, const std::string& project_hash, bool resume) : path_(std::move(path)) {
+Journal::Journal(std::string path, const std::string& project_hash, bool resume, bool write) : path_(std::move(path)) {
   bool fresh = true;
   if (resume) {
     std::ifstream in(path_);
@@ -40,6 +40,7 @@ Journal::Journal(std::string path, const std::string& project_hash, bool resume)
       }
     }
   }
+  if (!write) return;
   const int flags = O_WRONLY | O_APPEND | O_CLOEXEC | O_NOFOLLOW | (fresh ? O_CREAT | O_EXCL : 0);
   fd_ = ::open(path_.c_str(), flags, 0644);
   if (fd_ < 0) {
@@ -55,6 +56,7 @@ Journal::~Journal() {
 }
 
 void Journal::append(const nlohmann::json& record) {
+  if (fd_ < 0) return;  // read-only
   const std::string line = record.dump() + "\n";
   size_t done = 0;
   while (done < line.size()) {

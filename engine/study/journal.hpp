@@ -17,7 +17,8 @@ class Journal {
   // Opens `path` for appending. resume = false: the file must not exist yet (it is created
   // exclusively). resume = true: its records are read back (and it is created when missing);
   // its header must name the same project hash, or InputError.
-  Journal(std::string path, const std::string& project_hash, bool resume);
+  // write = false: read only (the other ranks of an MPI run); append() does nothing.
+  Journal(std::string path, const std::string& project_hash, bool resume, bool write = true);
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;

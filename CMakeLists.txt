@@ -37,3 +37,11 @@ endif()
 if(CAMBER_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# `cmake --install build --prefix PREFIX`: PREFIX/bin/camber (and camber-report) with the bundled
+# models and assets in PREFIX/share/camber, where `camber study` finds them.
+install(TARGETS camber RUNTIME DESTINATION bin)
+if(CAMBER_BUILD_GUI)
+  install(TARGETS camber-report RUNTIME DESTINATION bin)
+endif()
+install(DIRECTORY models assets DESTINATION share/camber PATTERN "*.results" EXCLUDE)

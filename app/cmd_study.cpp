@@ -194,6 +194,23 @@ void registerEquilibrium(CLI::App& app) {
   });
 }
 
+// A bundled file or folder named relative to the repository (models/...): as given when it exists
+// from the current directory, else beside the executable in the build tree (build/app/camber ->
+// the repository) or in an installation (PREFIX/bin/camber -> PREFIX/share/camber), so that
+// `camber study` runs from any directory.
+std::string bundled(const std::string& rel) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (rel.empty() || fs::exists(rel, ec) || fs::path(rel).is_absolute()) return rel;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return rel;
+  for (const fs::path& root : {exe.parent_path() / ".." / "..", exe.parent_path() / ".." / "share" / "camber"}) {
+    const fs::path cand = root / rel;
+    if (fs::exists(cand, ec)) return fs::weakly_canonical(cand, ec).string();
+  }
+  return rel;
+}
+
 void registerStudy(CLI::App& app) {
   auto* cmd = app.add_subcommand("study", "Camber's main job: the coach through both maneuvers, then the benchmark table");
   static std::string coach = "models/coach/coach.json", maneuvers = "models/maneuvers", bench = "models/benchmarks";
@@ -206,6 +223,10 @@ void registerStudy(CLI::App& app) {
   cmd->add_option("--project", project, "Project run last, with its report (empty: skip)")->capture_default_str();
   cmd->add_option("--report", report, "Folder of that project's results and report (started afresh)")->capture_default_str();
   cmd->callback([] {
+    coach = bundled(coach);
+    maneuvers = bundled(maneuvers);
+    bench = bundled(bench);
+    project = bundled(project);
     if (!coach.empty()) coachStudy(coach, maneuvers, !no_sens);
     if (!bench.empty()) benchmarkStudy(bench);
     if (!project.empty()) {

@@ -230,3 +230,225 @@ TEST(Sensitivity, TapeEqualsTraceless) {
 
 }  // namespace
 }  // namespace camber
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/optimization/objectives.hpp"
+
+namespace camber {
+namespace {
+
+// Re-partitions during a sensitivity run: the sensitivities of all coordinates and rates at the
+// change (the dependent ones from the AD position and velocity problems) give the new
+// independent ones' (docs/sensitivity.md, "At a re-partition").
+
+// The slider-crank started with the crank at 1 rad and the slider's rate given: the slider
+// position is the independent coordinate at assembly, and as the crank nears the inner dead
+// centre (θ = π, where ds/dθ = 0) the dependent block of Φ_z (crank and rod angles) degrades, so
+// the run re-partitions onto the crank angle at t ≈ 0.2 s (once in 2 s).
+Model sliderCrankOnItsSlider(const std::map<std::string, double>& overrides = {}) {
+  std::ifstream f(test::benchmarkModel("slider-crank"));
+  nlohmann::json doc = nlohmann::json::parse(f);
+  for (auto& j : doc["joints"]) {
+    if (j["name"] == "crank") {
+      j["initial"] = {{"angle", 1.0}};
+      j.erase("initial_rate");
+    }
+    if (j["name"] == "guide") j["initial_rate"] = {{"s", -1.0}};
+  }
+  return buildModel(doc, "slider-crank (slider independent)", overrides);
+}
+
+// Through a re-partition against central differences of plain runs: the AD run at rtol ad_rtol,
+// the differences at fd_rtol (atol 1e-2 rtol both) with relative step rel_step. Errors relative
+// to the largest difference over the run, over the coordinates that change roles and their rates.
+void sliderCrankRemapAgainstFiniteDifferences(const std::string& param, double ad_rtol, double fd_rtol,
+                                              double rel_step, double tol) {
+  const Model m = sliderCrankOnItsSlider();
+  const SensitivityResult r =
+      simulateWithSensitivities(m, opts(2.0, 0.01, ad_rtol, 1e-2 * ad_rtol), selectParameters(m, {param}));
+  ASSERT_GE(r.simulation.repartitions, 1);
+  ASSERT_EQ(r.remap_times.size(), static_cast<size_t>(r.simulation.repartitions));
+  const double t_remap = r.remap_times.front();
+  EXPECT_GT(t_remap, 0.05);
+  EXPECT_LT(t_remap, 1.0);
+  EXPECT_LT(r.remap_mismatch, 1e-10);
+  const SimulationOptions o = opts(2.0, 0.01, fd_rtol, 1e-2 * fd_rtol);
+  const double b = m.parameters[static_cast<size_t>(m.findParameter(param))].value, h = rel_step * b;
+  const SimulationResult rp = simulate(sliderCrankOnItsSlider({{param, b + h}}), o);
+  const SimulationResult rm = simulate(sliderCrankOnItsSlider({{param, b - h}}), o);
+  EXPECT_GE(rp.repartitions, 1);
+  EXPECT_GE(rm.repartitions, 1);
+  const auto& t = test::channel(r.simulation, "t");
+  double worst_rel = 0, worst_rel_after = 0;
+  // crank.angle: dependent before the re-partition, independent after; guide.s the other way.
+  for (const char* ch : {"q.crank.angle", "qd.crank.angle", "q.guide.s", "qd.guide.s", "q.crankpin.angle",
+                         "qd.crankpin.angle"}) {
+    const auto& vp = test::channel(rp, ch);
+    const auto& vm = test::channel(rm, ch);
+    const auto* ad = r.find(0, ch);
+    ASSERT_NE(ad, nullptr) << ch;
+    ASSERT_EQ(ad->size(), vp.size());
+    double worst = 0, scale = 0, worst_after = 0;
+    for (size_t k = 0; k < vp.size(); ++k) {
+      const double fd = (vp[k] - vm[k]) / (2 * h), err = std::abs((*ad)[k] - fd);
+      worst = std::max(worst, err);
+      scale = std::max(scale, std::abs(fd));
+      if (t[k] > t_remap) worst_after = std::max(worst_after, err);
+    }
+    ASSERT_GT(scale, 0.0) << ch;
+    EXPECT_LT(worst, tol * scale) << "d" << ch << "/d" << param << " (AD rtol " << ad_rtol << ", FD rtol " << fd_rtol
+                                  << "): max |AD - FD| " << worst << " of max |FD| " << scale;
+    worst_rel = std::max(worst_rel, worst / scale);
+    worst_rel_after = std::max(worst_rel_after, worst_after / scale);
+  }
+  std::printf("  d/d%s, AD rtol %.0e, FD rtol %.0e step %.0e: re-partition at %.4f s, max |AD - FD| / max |FD| "
+              "%.2e (after the re-partition %.2e), mapping check %.1e\n",
+              param.c_str(), ad_rtol, fd_rtol, rel_step, t_remap, worst_rel, worst_rel_after, r.remap_mismatch);
+}
+
+// Central differences of this mechanism need tight runs: its state errors grow fast while the
+// slider is independent near the dead centre (two runs at rtol 1e-11 part by 7e-8 rad in 2 s), so
+// differences at rtol 1e-10 … 1e-11 carry 1.5e-5 … 8e-5 of noise at any step. At rtol 1e-12 and
+// 1e-13 with a relative step 1e-3 they agree with AD to 2.5e-6 (truncation); the AD runs at
+// looser tolerances (1e-9, 1e-11) are compared with the differences of rtol 1e-12 runs.
+TEST(Sensitivity, SliderCrankRepartitionMatchesFiniteDifferences) {
+  for (const std::string p : {"I_fly", "m_slider"}) {
+    sliderCrankRemapAgainstFiniteDifferences(p, 1e-12, 1e-12, 1e-3, 1e-5);
+    sliderCrankRemapAgainstFiniteDifferences(p, 1e-13, 1e-13, 1e-3, 1e-5);
+    sliderCrankRemapAgainstFiniteDifferences(p, 1e-11, 1e-12, 1e-3, 1e-5);
+    sliderCrankRemapAgainstFiniteDifferences(p, 1e-9, 1e-12, 1e-3, 1e-5);
+  }
+}
+
+// Every way of differentiating the right-hand side goes through the re-partition the same way
+// (the tape is recorded again on the new partition). The re-partition is taken when rcond(Φ_d)
+// falls to half its value at choice (t ≈ 0.16 s): with the default tenth the tape's replays,
+// whose position Newton starts from the recorded configuration, lose accuracy in the
+// near-singular stretch before it and the tape drifts by up to 2.3e-5 of the scale from the
+// traceless run (7e-7 with the earlier re-partition, 4e-7 on the benchmark slider-crank).
+TEST(Sensitivity, SliderCrankRepartitionSameForEveryMethod) {
+  const Model m = sliderCrankOnItsSlider();
+  const auto sel = selectParameters(m, {"I_fly", "m_slider"});
+  SimulationOptions o = opts(1.0, 0.01, 1e-10, 1e-12);
+  o.repartition_ratio = 0.5;
+  const SensitivityResult a = simulateWithSensitivities(m, o, sel, SensitivityMethod::ImplicitDynamics);
+  const SensitivityResult b = simulateWithSensitivities(m, o, sel, SensitivityMethod::FullAD);
+  const SensitivityResult c = simulateWithSensitivities(m, o, sel, SensitivityMethod::Tape);
+  for (const SensitivityResult* r : {&a, &b, &c}) EXPECT_GE(r->simulation.repartitions, 1);
+  EXPECT_GT(c.tapes, 1);
+  ASSERT_EQ(a.names, b.names);
+  ASSERT_EQ(a.names, c.names);
+  double worst_full = 0, worst_tape = 0;
+  for (size_t j = 0; j < sel.size(); ++j)
+    for (const char* ch : {"q.crank.angle", "qd.crank.angle", "qdd.crank.angle", "q.guide.s", "qdd.guide.s"}) {
+      const auto& x = *a.find(j, ch);
+      double scale = 0, dfull = 0, dtape = 0;
+      for (size_t k = 0; k < x.size(); ++k) {
+        scale = std::max(scale, std::abs(x[k]));
+        dfull = std::max(dfull, std::abs((*b.find(j, ch))[k] - x[k]));
+        dtape = std::max(dtape, std::abs((*c.find(j, ch))[k] - x[k]));
+      }
+      EXPECT_GT(scale, 0.0) << ch;
+      EXPECT_LT(dfull, 1e-7 * scale) << "FullAD " << ch << " d/d" << m.parameters[static_cast<size_t>(sel[j])].name;
+      EXPECT_LT(dtape, 5e-6 * scale) << "Tape " << ch << " d/d" << m.parameters[static_cast<size_t>(sel[j])].name;
+      worst_full = std::max(worst_full, dfull / scale);
+      worst_tape = std::max(worst_tape, dtape / scale);
+    }
+  std::printf("  re-partition at %.4f s; FullAD and Tape against the default to %.1e and %.1e of the scale\n",
+              a.remap_times.front(), worst_full, worst_tape);
+}
+
+// The coach with short rear air springs (l0_r = 0.135 m, l0_f = 0.30 m): in the step steer the
+// rear axle leaves the road at t ≈ 2 s and, hanging on its links, brings the rear axle's
+// dependent block to a singular configuration: the run re-partitions at t ≈ 2.13 s, and fails
+// there without it (rcond(Φ_d) 3e-8). Re-partitioning earlier (when rcond(Φ_d) falls below 0.5
+// instead of 0.1 of its value at choice) maps the sensitivities at a different time and onto a
+// different state; if the mapping is exact the runs agree to the integration error.
+TEST(Sensitivity, CoachRepartitionTimeDoesNotChangeSensitivities) {
+  const Maneuver man = coachManeuver("step-steer", 2.4, 1e-9);
+  const Model m = applyManeuver(loadModel(coachFile(), {{"l0_f", 0.30}, {"l0_r", 0.135}}), man);
+  const auto sel = selectParameters(m, {"l0_f", "l0_r"});
+  SimulationOptions o = maneuverOptions(man);
+  const SensitivityResult a = simulateWithSensitivities(m, o, sel);
+  o.repartition_ratio = 0.5;
+  const SensitivityResult b = simulateWithSensitivities(m, o, sel);
+  ASSERT_GE(a.simulation.repartitions, 1) << "this coach design no longer re-partitions: choose another";
+  ASSERT_GE(b.simulation.repartitions, 1);
+  EXPECT_GT(a.remap_times.front() - b.remap_times.front(), 0.02);
+  EXPECT_LT(a.remap_mismatch, 1e-9);
+  EXPECT_LT(b.remap_mismatch, 1e-9);
+  ASSERT_EQ(a.names, b.names);
+  double worst_rel = 0;
+  for (size_t j = 0; j < sel.size(); ++j)
+    for (const char* ch : {"q.chassis.z", "q.chassis.roll", "qd.chassis.pitch", "qdd.chassis.z", "vehicle.ay",
+                           "q.stab_rl.angle", "q.lower_link_front_rl.angle1", "tire.rr_outer.fz", "tire.fl.grip"}) {
+      const auto& x = *a.find(j, ch);
+      const auto& y = *b.find(j, ch);
+      double worst = 0, scale = 0;
+      for (size_t k = 0; k < x.size(); ++k) {
+        worst = std::max(worst, std::abs(x[k] - y[k]));
+        scale = std::max(scale, std::abs(y[k]));
+      }
+      EXPECT_GT(scale, 0.0) << ch;
+      EXPECT_LT(worst, 1e-6 * scale) << ch << " d/d" << m.parameters[static_cast<size_t>(sel[j])].name;
+      worst_rel = std::max(worst_rel, worst / scale);
+    }
+  std::printf("  re-partitions at %.4f s and %.4f s: sensitivities agree to %.2e of their scale\n",
+              a.remap_times.front(), b.remap_times.front(), worst_rel);
+}
+
+// A design where gradient evaluations used to stop with "the coordinate partition had to change
+// during a sensitivity run": l0_f = 0.19 m (short front air springs; the front wheels hop from
+// t ≈ 3.1 s and the front suspension re-partitions three times from t ≈ 3.2 s). At the
+// maneuver's tolerances the gradient run now completes.
+TEST(Sensitivity, CoachGradientRunThroughRepartitionsCompletes) {
+  const Maneuver man = loadManeuver(std::string(CAMBER_SOURCE_DIR) + "/models/maneuvers/step-steer.json");
+  const Model m = applyManeuver(loadModel(coachFile(), {{"l0_f", 0.19}, {"l0_r", 0.2109}}), man);
+  const auto sel = selectParameters(m, {"l0_f", "l0_r"});
+  const SensitivityResult r = simulateWithSensitivities(m, maneuverOptions(man), sel);
+  EXPECT_GE(r.simulation.repartitions, 1);
+  EXPECT_LT(r.remap_mismatch, 1e-9);
+  const Evaluation ev = evaluateRun(m, man, r.simulation, &r);
+  for (const Criterion* c : {&ev.objective, &ev.grip, &ev.contact})
+    for (double g : c->gradient) EXPECT_TRUE(std::isfinite(g)) << c->name;
+}
+
+// The design the optimizer reported failing (l0_f = 0.2068 m, l0_r = 0.2109 m): objective and
+// constraint gradients against central differences, as in tests/test_objectives.cpp (rtol 1e-9,
+// relative step 1e-3, 2e-4; measured 3e-6 … 2.2e-5). With the current engine that design
+// does not re-partition (the ones that do are above); the test keeps it as the optimizer's case.
+TEST(Sensitivity, CoachOptimizerDesignGradientMatchesFiniteDifferences) {
+  Maneuver man = loadManeuver(std::string(CAMBER_SOURCE_DIR) + "/models/maneuvers/step-steer.json");
+  man.t_end = 2.6;
+  man.integrator.rtol = 1e-9;
+  man.integrator.atol = 1e-11;
+  const std::map<std::string, double> design{{"l0_f", 0.2068}, {"l0_r", 0.2109}};
+  const Model m = applyManeuver(loadModel(coachFile(), design), man);
+  const std::vector<std::string> names{"l0_f", "l0_r"};
+  const auto sel = selectParameters(m, names);
+  const Evaluation ad = evaluateManeuver(m, man, sel);
+  for (size_t j = 0; j < names.size(); ++j) {
+    const double b = design.at(names[j]), h = 1e-3 * b;
+    auto at = [&](double v) {
+      std::map<std::string, double> d = design;
+      d[names[j]] = v;
+      return evaluateManeuver(applyManeuver(loadModel(coachFile(), d), man), man, {});
+    };
+    const Evaluation ep = at(b + h), em = at(b - h);
+    const std::pair<const Criterion*, double> rows[] = {
+        {&ad.objective, (ep.objective.value - em.objective.value) / (2 * h)},
+        {&ad.grip, (ep.grip.value - em.grip.value) / (2 * h)},
+        {&ad.contact, (ep.contact.value - em.contact.value) / (2 * h)}};
+    for (const auto& [c, fd] : rows) {
+      EXPECT_NEAR(c->gradient[j], fd, 2e-4 * std::abs(fd) + 1e-12) << c->name << " d/d" << names[j];
+      std::printf("  %s d/d%s: AD %.8g FD %.8g (relative difference %.1e)\n", c->name.c_str(), names[j].c_str(),
+                  c->gradient[j], fd, std::abs(c->gradient[j] - fd) / std::abs(fd));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace camber

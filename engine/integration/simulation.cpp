@@ -230,6 +230,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
       if (q < opt.repartition_ratio * ref_rcond) {
         Partition np = choosePartition(m, d.phi_z, static_cast<int>(d.part.rows.size()));
         if (np.rcond > 2.0 * q && (np.dep != d.part.dep || np.rows != d.part.rows)) {
+          if (hooks) hooks->aboutToRepartition(t, cv, d, ode);
           d.part = np;
           solvePosition(d, t, opt.solver);
           solveVelocity(d);

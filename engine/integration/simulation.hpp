@@ -89,7 +89,13 @@ class SimulationHooks {
   virtual std::unique_ptr<MultibodyOde> makeOde(Data<double>& d, const SolverOptions& so) = 0;
   virtual void started(CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) = 0;
   virtual void output(double t, CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) = 0;
-  // Called before a re-partition re-initialises the integrator at (t, new state).
+  // A re-partition at an accepted step t: aboutToRepartition is called first, with `d` evaluated
+  // (positions and velocities) at the integrator's state at t on the old partition; then the
+  // partition changes, the position and velocity problems are solved on the new one, the
+  // integrator is re-initialised at (t, new state) and repartitioned is called.
+  virtual void aboutToRepartition(double t, CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) {
+    (void)t; (void)cv; (void)d; (void)ode;
+  }
   virtual void repartitioned(double t, CvodesIntegrator& cv, Data<double>& d, MultibodyOde& ode) = 0;
 };
 SimulationResult simulate(const Model& m, const SimulationOptions& opt, SimulationHooks* hooks);

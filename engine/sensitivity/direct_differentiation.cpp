@@ -1,5 +1,7 @@
 #include "engine/sensitivity/direct_differentiation.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <type_traits>
 
@@ -100,6 +102,38 @@ class SensitivityOde : public MultibodyOde {
       for (size_t c = 0; c < cols; ++c) std::copy(cols_[c].begin(), cols_[c].end(), jac + (c0 + c) * n);
     }
   }
+
+  // Sensitivities of every coordinate and rate (dz[j], dzd[j], size nq) at the state of `d`
+  // (positions and velocities evaluated in double at t on the current partition), from the
+  // independent states' sensitivities s: the AD position and velocity problems with the double
+  // factorization of Φ_d give dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b) and, at velocity level,
+  // dż_d = -Φ_d⁻¹ (Φ_i dż_i + Φ_k dż_k + dΦ_z ż); driven coordinates from their functions.
+  void coordinateSensitivities(double t, const std::vector<std::vector<double>>& s,
+                               std::vector<std::vector<double>>& dz, std::vector<std::vector<double>>& dzd) {
+    std::vector<const double*> ptr;
+    for (const auto& v : s) ptr.push_back(v.data());
+    seed(ptr.data(), true);
+    a_.lu_value = &d_.lu_dep;
+    a_.phi_z_value = &d_.phi_z;
+    const auto& ind = d_.part.indep;
+    for (size_t i = 0; i < ind.size(); ++i) {
+      a_.z(ind[i]) = zi_[i];
+      a_.zd(ind[i]) = zdi_[i];
+    }
+    solvePosition(a_, t);
+    solveVelocity(a_);
+    const size_t ns = params_.size(), nq = static_cast<size_t>(a_.z.size());
+    dz.assign(ns, std::vector<double>(nq));
+    dzd.assign(ns, std::vector<double>(nq));
+    for (size_t j = 0; j < ns; ++j)
+      for (size_t k = 0; k < nq; ++k) {
+        dz[j][k] = a_.z(static_cast<Eigen::Index>(k)).getADValue(j);
+        dzd[j][k] = a_.zd(static_cast<Eigen::Index>(k)).getADValue(j);
+      }
+  }
+
+  // The partition of `d` changed: a tape recorded on the old one is of no further use.
+  void partitionChanged() { tape_.invalidate(); }
 
   // Full AD evaluation at an output: the state of `d` (already evaluated) and sensitivities s.
   const Data<AD>& evaluateAt(double t, const std::vector<std::vector<double>>& s) {
@@ -225,9 +259,45 @@ class SensitivityHooks : public SimulationHooks {
     record(a);
   }
 
-  void repartitioned(double t, CvodesIntegrator&, Data<double>&, MultibodyOde&) override {
-    throw NumericalError(t, "the coordinate partition had to change during a sensitivity run (a near-singular "
-                            "configuration); re-mapping sensitivities to a new partition is not implemented");
+  // A re-partition at t. Before it: the sensitivities of every coordinate and rate at t, from
+  // the integrator's sensitivities of the old independent ones (the state is the same physical
+  // configuration on both partitions, so these are the same on both).
+  void aboutToRepartition(double t, CvodesIntegrator& cv, Data<double>& d, MultibodyOde&) override {
+    std::vector<std::vector<double>> s;
+    cv.interpolateSensitivities(t, s);  // at the step just accepted: CVODES' own values
+    ode_->coordinateSensitivities(t, s, dz_, dzd_);
+    const size_t ni = d.part.indep.size();
+    dxc_.clear();
+    for (const auto& sj : s) dxc_.emplace_back(sj.begin() + static_cast<std::ptrdiff_t>(2 * ni), sj.end());
+  }
+
+  // After it (the integrator re-initialised at t on the new partition): the rows of the new
+  // independent coordinates and rates, the controller states' unchanged, as the new initial
+  // sensitivities.
+  void repartitioned(double t, CvodesIntegrator& cv, Data<double>& d, MultibodyOde&) override {
+    const auto& ind = d.part.indep;
+    const size_t ni = ind.size(), ns = params_.size();
+    std::vector<std::vector<double>> s(ns);
+    for (size_t j = 0; j < ns; ++j) {
+      s[j].reserve(2 * ni + dxc_[j].size());
+      for (int k : ind) s[j].push_back(dz_[j][static_cast<size_t>(k)]);
+      for (int k : ind) s[j].push_back(dzd_[j][static_cast<size_t>(k)]);
+      s[j].insert(s[j].end(), dxc_[j].begin(), dxc_[j].end());
+    }
+    cv.reinitSensitivities(s);
+    ode_->partitionChanged();
+    out_.remap_times.push_back(t);
+    // Check: all coordinates' sensitivities recomputed from the new independent ones.
+    std::vector<std::vector<double>> dz, dzd;
+    ode_->coordinateSensitivities(t, s, dz, dzd);
+    for (size_t j = 0; j < ns; ++j) {
+      double diff = 0, scale = 0;
+      for (size_t k = 0; k < dz[j].size(); ++k) {
+        diff = std::max({diff, std::abs(dz[j][k] - dz_[j][k]), std::abs(dzd[j][k] - dzd_[j][k])});
+        scale = std::max({scale, std::abs(dz_[j][k]), std::abs(dzd_[j][k])});
+      }
+      if (scale > 0) out_.remap_mismatch = std::max(out_.remap_mismatch, diff / scale);
+    }
   }
 
  private:
@@ -320,6 +390,8 @@ class SensitivityHooks : public SimulationHooks {
   bool first_ = true;
   SensitivityOde* ode_ = nullptr;
   std::vector<std::vector<double>> s0_;
+  // At a re-partition: every coordinate's and rate's sensitivities, the controller states'.
+  std::vector<std::vector<double>> dz_, dzd_, dxc_;
 };
 
 }  // namespace

@@ -21,6 +21,13 @@ struct SensitivityResult {
   // SensitivityMethod::Tape: tapes recorded, right-hand sides from a replay, replays rejected
   // (a changed branch: the tape was recorded again).
   long tapes = 0, tape_replays = 0, tape_rejections = 0;
+  // Re-partitions (simulation.repartitions) map the sensitivities onto the new independent
+  // coordinates (docs/sensitivity.md). A check of each mapping: every coordinate's and rate's
+  // sensitivity recomputed from the new independent ones against the same before the change,
+  // largest difference relative to the largest value, over parameters and re-partitions
+  // (rounding level when the mapping is exact).
+  double remap_mismatch = 0.0;
+  std::vector<double> remap_times;  // when the partition changed [s]
   const std::vector<double>* find(size_t param_pos, const std::string& channel) const;
 };
 
@@ -44,6 +51,8 @@ std::vector<int> selectParameters(const Model& m, const std::vector<std::string>
 // Simulate and integrate sensitivities of every coordinate (q, qd, qdd) and body position
 // with respect to `params`. Runs that start from equilibrium get the equilibrium's own
 // sensitivities as initial values (implicit function theorem on the equilibrium equations).
+// When the coordinate partition changes during the run, the sensitivities of the new
+// independent coordinates and rates are taken from those of all coordinates at that time.
 SensitivityResult simulateWithSensitivities(const Model& m, const SimulationOptions& opt,
                                             const std::vector<int>& params,
                                             SensitivityMethod method = SensitivityMethod::ImplicitDynamics);

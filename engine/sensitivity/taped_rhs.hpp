@@ -34,6 +34,9 @@ class TapedRhs {
   // when the tape is not valid at y (see above).
   bool replay(const double* y, const double* f, const double* const* s, bool seed_params, double* const* sdot,
               int ns);
+  // Forget the tape (its independents are the coordinates of a partition that has been
+  // replaced): the next replay fails and the caller records a new tape.
+  void invalidate() { recorded_ = false; }
   long tapes() const { return tapes_; }
   long replays() const { return replays_; }
   long rejections() const { return rejections_; }

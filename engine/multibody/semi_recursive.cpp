@@ -11,6 +11,7 @@ namespace camber {
   template void resolveConstants<S>(Data<S>&);                                             \
   template void positionKinematics<S>(Data<S>&);                                           \
   template void evaluateConstraints<S>(Data<S>&, bool);                                    \
+  template VecX<double> constraintRoundingScales<S>(const Data<S>&);                       \
   template void solvePosition<S>(Data<S>&, double, const SolverOptions&);                  \
   template void solveVelocity<S>(Data<S>&);                                                \
   template void biasAccelerations<S>(Data<S>&);                                            \

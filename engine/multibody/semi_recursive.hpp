@@ -19,7 +19,14 @@
 namespace camber {
 
 struct SolverOptions {
-  double position_tol = 1e-12;  // ‖Φ‖∞ at convergence of the position problem
+  // Position problem (Newton on the dependent coordinates). Converged when ‖Φ‖∞ ≤ position_tol,
+  // or when every independent row is at its rounding level, |Φ_r| ≤ position_rounding · ε · σ_r
+  // (σ_r the magnitude of the terms of row r, constraintRoundingScales), and Newton has stopped
+  // making progress (the last correction removed less than half of ‖Φ‖∞, or it was below
+  // position_rounding · ε · max(1, ‖z_d‖∞)). The second test matters only where rounding keeps
+  // ‖Φ‖∞ above position_tol: bodies far from the origin, coordinates of many revolutions.
+  double position_tol = 1e-12;  // ‖Φ‖∞ [m, m², -] at convergence of the position problem
+  double position_rounding = 64;  // allowance for rounding, in units of ε times the row's scale
   int position_max_iter = 30;
   // AD scalars on the generic Newton path: corrections taken in S after the values converged.
   // One sets the implicit-function derivatives; a tape that is replayed at other states takes
@@ -34,6 +41,11 @@ template <class S> void evaluateConstraints(Data<S>& d, bool jacobian);
 // Set driven coordinates at time t, then solve Φ(z) = 0 for the dependent coordinates,
 // starting from the dependent values already in d.z. Throws NumericalError on failure.
 template <class S> void solvePosition(Data<S>& d, double t, const SolverOptions& o = {});
+// Rounding scale σ_r of every constraint row at the current position (needs positionKinematics):
+// the magnitude of the terms its value is computed from, so that ε σ_r is the size of the
+// rounding error in Φ_r (PointAlong |P_a| + |P_b| + |P_b - P_a| [m]; Distance
+// |d| (|P_a| + |P_b|) + |d|² + L² [m²]; Dot 1).
+template <class S> VecX<double> constraintRoundingScales(const Data<S>& d);
 // Velocity stage: driven and dependent rates from the independent ones; body velocities.
 template <class S> void solveVelocity(Data<S>& d);
 // Bias accelerations (z̈ = 0) of the nodes and Φ̈ at z̈ = 0.

@@ -2,6 +2,7 @@
 // Implementation of the semi-recursive stages (see semi_recursive.hpp for the notation).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "engine/core/adolc_eigen.hpp"
@@ -227,6 +228,65 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
 }
 
 template <class S>
+VecX<double> constraintRoundingScales(const Data<S>& d) {
+  const Model& m = *d.model;
+  VecX<double> sigma(static_cast<Eigen::Index>(m.rows.size()));
+  auto mag = [](const Vec3<S>& v) {
+    return std::sqrt(value(v(0)) * value(v(0)) + value(v(1)) * value(v(1)) + value(v(2)) * value(v(2)));
+  };
+  for (size_t i = 0; i < m.rows.size(); ++i) {
+    const ConstraintRow& cr = m.rows[i];
+    double s = 1.0;
+    switch (cr.kind) {
+      case ConstraintRow::Kind::PointAlong: {
+        // (P_b - P_a)·n: the rounding of both ground points and of their difference.
+        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa), Pb = worldPoint(d, cr.b, cr.pb);
+        s = mag(Pa) + mag(Pb) + mag(Vec3<S>(Pb - Pa));
+        break;
+      }
+      case ConstraintRow::Kind::Dot:
+        s = 1.0;  // products of unit vectors
+        break;
+      case ConstraintRow::Kind::Distance: {
+        // ½(|d|² - L²), d = P_b - P_a: |d| times the rounding of d, plus that of the squares.
+        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa), Pb = worldPoint(d, cr.b, cr.pb);
+        const double dl = mag(Vec3<S>(Pb - Pa)), L = value(d.val(cr.length));
+        s = dl * (mag(Pa) + mag(Pb)) + dl * dl + L * L;
+        break;
+      }
+    }
+    sigma(static_cast<Eigen::Index>(i)) = std::max(s, 1e-300);
+  }
+  return sigma;
+}
+
+template <class S>
+double positionResidualScale(const Data<S>& d) {
+  const VecX<double> sigma = constraintRoundingScales(d);
+  double worst = 0;
+  for (int r : d.part.rows) worst = std::max(worst, sigma(static_cast<Eigen::Index>(r)));
+  return worst * std::numeric_limits<double>::epsilon();
+}
+
+template <class S>
+bool positionStalledAtRounding(const Data<S>& d, double err, double err_prev, double step_prev,
+                               const SolverOptions& o) {
+  // Newton has stopped making progress: the last correction removed less than half of the
+  // residual, or it was at the rounding level of the coordinates themselves.
+  double zmax = 1.0;
+  for (int k : d.part.dep) zmax = std::max(zmax, std::abs(value(d.z(k))));
+  const double eps = std::numeric_limits<double>::epsilon();
+  const bool no_progress = err > 0.5 * err_prev || step_prev <= o.position_rounding * eps * zmax;
+  if (!no_progress) return false;
+  // ... and every independent row is at its rounding level.
+  const VecX<double> sigma = constraintRoundingScales(d);
+  for (int r : d.part.rows)
+    if (std::abs(value(d.phi(static_cast<Eigen::Index>(r)))) > o.position_rounding * eps * sigma(static_cast<Eigen::Index>(r)))
+      return false;
+  return true;
+}
+
+template <class S>
 void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   d.t = t;
   setDriven(d, t);
@@ -287,6 +347,11 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
       return;
     }
   }
+  // Stopping test (docs/formulation.md, "Solvers and their stopping tests"): ‖Φ‖∞ ≤ position_tol,
+  // or — when that absolute level is below what rounding permits at this configuration (bodies
+  // far from the origin, large coordinates) — every row at its rounding level and Newton no
+  // longer making progress.
+  double err_prev = std::numeric_limits<double>::infinity(), step_prev = err_prev;
   for (int it = 0;; ++it) {
     positionKinematics(d);
     evaluateConstraints(d, true);
@@ -302,17 +367,25 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
     if (corrections_left == 0) break;
     if (corrections_left > 0) {
       --corrections_left;
-    } else if (err <= o.position_tol) {
+    } else if (err <= o.position_tol || (it > 0 && positionStalledAtRounding(d, err, err_prev, step_prev, o))) {
       if (plain) break;
       corrections_left = std::max(0, o.ad_corrections - 1);
     }
     if (!std::isfinite(err) || it >= o.position_max_iter)
       throw NumericalError(t, "position problem did not converge: closure residual " +
-                                  formatNumber(err) + " after " + std::to_string(it) +
+                                  formatNumber(err) + " (rounding level " +
+                                  formatNumber(o.position_rounding * positionResidualScale(d)) +
+                                  ") after " + std::to_string(it) +
                                   " Newton iterations (configuration near a lock-up or a branch "
                                   "point of the mechanism)");
     const VecX<S> dz = d.lu_dep.solve(res);
-    for (Eigen::Index j = 0; j < nr; ++j) d.z(dep[static_cast<size_t>(j)]) -= dz(j);
+    double step = 0;
+    for (Eigen::Index j = 0; j < nr; ++j) {
+      d.z(dep[static_cast<size_t>(j)]) -= dz(j);
+      step = std::max(step, std::abs(value(dz(j))));
+    }
+    err_prev = err;
+    step_prev = step;
   }
 }
 

@@ -301,7 +301,7 @@ nlohmann::json runOptimize(Session& ss, const StudySpec& s, nlohmann::json* best
   return out;
 }
 
-nlohmann::json runPareto(Session& ss, const StudySpec& s, VehicleEvaluator* vehicle) {
+nlohmann::json runPareto(Session& ss, const StudySpec& s, VehicleEvaluator* vehicle, const nlohmann::json& best_known) {
   const auto t0 = Clock::now();
   const auto vars = ss.problem->variables();
   const size_t np = static_cast<size_t>(s.points);
@@ -309,7 +309,10 @@ nlohmann::json runPareto(Session& ss, const StudySpec& s, VehicleEvaluator* vehi
   size_t count = 0;
   OptimizerSettings anchor = settingsOf(s);
   anchor.mode = "weighted";
-  std::vector<double> x0 = startOf(s, vars);
+  // The ends of the front start from the best design an earlier study found (a min-max optimum
+  // lies on the front), else from the study's start.
+  std::vector<double> x0 = best_known.is_object() && best_known.contains("x") ? best_known["x"].get<std::vector<double>>()
+                                                                               : startOf(s, vars);
   // The two ends of the front: each objective minimised alone.
   anchor.weights = {1.0, 0.0};
   const OptimizerRun a0 = optimizeWithProgress(ss, s, anchor, x0, &count);
@@ -358,6 +361,21 @@ nlohmann::json runPareto(Session& ss, const StudySpec& s, VehicleEvaluator* vehi
   }
   push(a0.optimum, lo, "minimise f0 alone", a0.evaluations);
   std::reverse(chain.begin(), chain.end());  // ordered by f0 ascending
+  // A point another one dominates did not converge (its run stopped early, e.g. on the evaluation
+  // limit): it stays in the list, marked, and is not drawn as part of the front.
+  for (size_t i = 0; i < chain.size(); ++i) {
+    if (chain[i].value("status", "") != "ok") continue;
+    for (size_t k = 0; k < chain.size(); ++k) {
+      if (k == i || chain[k].value("status", "") != "ok") continue;
+      const auto &fi = chain[i]["f"], &fk = chain[k]["f"];
+      if (fk[0].get<double>() <= fi[0].get<double>() - 1e-6 && fk[1].get<double>() <= fi[1].get<double>() - 1e-6) {
+        chain[i]["status"] = "dominated";
+        chain[i]["cause"] = "dominated by front point " + std::to_string(k) + ": its run did not converge (" +
+                            chain[i].value("solved_by", "") + ")";
+        break;
+      }
+    }
+  }
   // State sensitivities and parameter ranking at every Pareto point (all design parameters).
   if (s.ranking && vehicle) {
     const size_t nm = ss.p->maneuvers.size();
@@ -645,7 +663,7 @@ nlohmann::json runStudies(const Project& p, Evaluator& ev, const RunContext& ctx
   if (!init.ok) throw NumericalError(0.0, "the initial design failed: " + init.cause);
   pr.setReference(init);
   nlohmann::json results = header(p, pr, pr.at(x0, false));
-  nlohmann::json studies = nlohmann::json::array(), runs = nlohmann::json::array();
+  nlohmann::json studies = nlohmann::json::array(), runs = nlohmann::json::array(), best_optimum;
   for (const StudySpec& s : p.studies) {
     nlohmann::json optimum;
     switch (s.kind) {
@@ -653,10 +671,11 @@ nlohmann::json runStudies(const Project& p, Evaluator& ev, const RunContext& ctx
       case StudySpec::Kind::Sweep: studies.push_back(runSweep(ss, s)); break;
       case StudySpec::Kind::Optimize:
         studies.push_back(runOptimize(ss, s, &optimum));
+        if (!optimum.is_null() && optimum.value("feasible", false)) best_optimum = optimum;
         if (vehicle && !optimum.is_null())
           for (auto& r : objectiveRuns(ss, *vehicle, s.name, x0, optimum["x"])) runs.push_back(r);
         break;
-      case StudySpec::Kind::Pareto: studies.push_back(runPareto(ss, s, vehicle)); break;
+      case StudySpec::Kind::Pareto: studies.push_back(runPareto(ss, s, vehicle, best_optimum)); break;
       case StudySpec::Kind::Multistart: studies.push_back(runMultistart(ss, s, studies)); break;
     }
   }

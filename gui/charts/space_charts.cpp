@@ -191,7 +191,9 @@ QChart* objectiveSpaceChart(const Json& results, const Json* sweep) {
         ++failed;
         continue;
       }
-      track(*ff[i]);
+      // Infeasible points can lie far out (designs near the suspension's collapse): they widen
+      // the view only near the rest (below), so the feasible cloud stays readable.
+      if (isFeasible(p)) track(*ff[i]);
       (isFeasible(p) ? feas : infeas)->append(*ff[i]);
     }
     if (const Json* nd = arrayMember(*sweep, "nondominated"))
@@ -212,7 +214,7 @@ QChart* objectiveSpaceChart(const Json& results, const Json* sweep) {
     auto* line = lineSeries("", lines.empty() ? palette::pareto : palette::series(4 + lines.size()), 2.5,
                             Qt::SolidLine, true);
     for (const Json& p : *pts)
-      if (auto q = isFailed(p) ? std::nullopt : pointOf(p, "f", 0, 1)) {
+      if (auto q = isFailed(p) || text(p, "status") == "dominated" ? std::nullopt : pointOf(p, "f", 0, 1)) {
         line->append(*q);
         track(*q);
       }
@@ -247,6 +249,20 @@ QChart* objectiveSpaceChart(const Json& results, const Json* sweep) {
     for (QXYSeries* s : lines) delete s;
     return nullptr;  // no sweep or front point with objectives
   }
+
+  // Infeasible points within one span of the rest widen the view; those farther out are counted.
+  qsizetype outside = 0;
+  {
+    const Bounds core_x = bx, core_y = by;
+    const double sx = std::max(core_x.hi - core_x.lo, 1e-9), sy = std::max(core_y.hi - core_y.lo, 1e-9);
+    for (const QPointF& q : infeas->points()) {
+      const bool near = !(core_x.lo <= core_x.hi) ||
+                        (q.x() >= core_x.lo - sx && q.x() <= core_x.hi + sx && q.y() >= core_y.lo - sy && q.y() <= core_y.hi + sy);
+      if (near) track(q);
+      else ++outside;
+    }
+  }
+  if (outside) infeas->setName(qs(withCount("infeasible", infeas->count()) + ", " + std::to_string(outside) + " outside the view"));
 
   std::string title = nobj > 2 ? "Objective space (f[0], f[1] of " + std::to_string(nobj) + ")" : "Objective space";
   const std::string norm = text(results, "normalisation");

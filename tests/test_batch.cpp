@@ -3,6 +3,8 @@
 // input exits 2 with the file and what was expected.
 #include <gtest/gtest.h>
 
+#include "tests/cli_support.hpp"
+
 #include <array>
 #include <chrono>
 #include <csignal>
@@ -19,31 +21,12 @@
 namespace {
 
 namespace fs = std::filesystem;
-const std::string kCamber = std::string(CAMBER_BINARY_DIR) + "/app/camber";
+using camber::test::kCamber;
 const std::string kModels = std::string(CAMBER_SOURCE_DIR) + "/models/";
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = kCamber + " " + args + " 2>&1";
-  CliRun r{0, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using camber::test::CliRun;
+using camber::test::readFile;
+using camber::test::run;
 
 // A small coach study: a short step steer (inline) and a 6-point sweep of l0_f, l0_r around the
 // initial design (bounds 0.9-1.1 x, where every design has an equilibrium).

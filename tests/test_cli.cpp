@@ -1,6 +1,8 @@
 // The headless command line as a user runs it: exit codes, messages, files written or kept.
 #include <gtest/gtest.h>
 
+#include "tests/cli_support.hpp"
+
 #include <array>
 #include <algorithm>
 #include <cstdio>
@@ -11,31 +13,12 @@
 
 namespace {
 
-const std::string kCamber = std::string(CAMBER_BINARY_DIR) + "/app/camber";
+using camber::test::kCamber;
 const std::string kModels = std::string(CAMBER_SOURCE_DIR) + "/models/benchmarks/";
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = kCamber + " " + args + " 2>&1";
-  CliRun r{0, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string readFile(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using camber::test::CliRun;
+using camber::test::readFile;
+using camber::test::run;
 
 TEST(Cli, CheckReportsMobilityAndRedundancy) {
   const CliRun r = run("check " + kModels + "a04-bricard.json");

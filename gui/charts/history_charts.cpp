@@ -170,17 +170,7 @@ QChart* timeHistoryChart(const Json& results, const std::string& maneuver, const
     } else {
       s = lineSeries(design.empty() ? "run" : design, palette::series(lines.size()), 2.0, Qt::DashLine);
     }
-    QList<QPointF> pts;
-    pts.reserve(static_cast<qsizetype>(t.size()));
-    for (size_t i = 0; i < t.size(); ++i) {
-      if (!std::isfinite(t[i]) || !std::isfinite(v[i])) continue;
-      pts.append(QPointF(t[i], v[i]));
-      tlo = std::min(tlo, t[i]);
-      thi = std::max(thi, t[i]);
-      lo = std::min(lo, v[i]);
-      hi = std::max(hi, v[i]);
-    }
-    s->replace(pts);
+    s->replace(finitePoints(t, v, tlo, thi, lo, hi));
     if (unit.empty()) unit = text(r, "unit");
     if (objective.empty()) objective = text(r, "objective");
     lines.push_back(s);

@@ -119,17 +119,7 @@ QChart* sensitivityHistoryChart(const Json& sensitivity, size_t m, const std::st
     if (t.empty() || t.size() != v.size()) continue;
     auto* s = lineSeries(text(h, "parameter", "parameter " + std::to_string(lines.size() + 1)),
                          palette::series(lines.size()), 2.2);
-    QList<QPointF> pts;
-    pts.reserve(static_cast<qsizetype>(t.size()));
-    for (size_t i = 0; i < t.size(); ++i) {
-      if (!std::isfinite(t[i]) || !std::isfinite(v[i])) continue;
-      pts.append(QPointF(t[i], v[i]));
-      tlo = std::min(tlo, t[i]);
-      thi = std::max(thi, t[i]);
-      lo = std::min(lo, v[i]);
-      hi = std::max(hi, v[i]);
-    }
-    s->replace(pts);
+    s->replace(finitePoints(t, v, tlo, thi, lo, hi));
     if (unit.empty()) unit = text(h, "unit");
     lines.push_back(s);
   }

@@ -174,4 +174,19 @@ void hideFromLegend(QChart* chart, QAbstractSeries* series) {
   for (QLegendMarker* m : chart->legend()->markers(series)) m->setVisible(false);
 }
 
+QList<QPointF> finitePoints(const std::vector<double>& t, const std::vector<double>& v, double& tlo, double& thi,
+                            double& lo, double& hi) {
+  QList<QPointF> pts;
+  pts.reserve(static_cast<qsizetype>(t.size()));
+  for (size_t i = 0; i < t.size() && i < v.size(); ++i) {
+    if (!std::isfinite(t[i]) || !std::isfinite(v[i])) continue;
+    pts.append(QPointF(t[i], v[i]));
+    tlo = std::min(tlo, t[i]);
+    thi = std::max(thi, t[i]);
+    lo = std::min(lo, v[i]);
+    hi = std::max(hi, v[i]);
+  }
+  return pts;
+}
+
 }  // namespace camber::charts

@@ -6,6 +6,7 @@
 // reserved for the initial design, and the greys are tinted, so that neither is confused with the
 // (neutral, dark grey 0x303030) antialiased text.
 #include <string>
+#include <vector>
 
 #include <QColor>
 #include <QString>
@@ -61,5 +62,8 @@ QLineSeries* lineSeries(const std::string& name, QRgb colour, double width = 2.0
 void addSeries(QChart* chart, QAbstractSeries* series, QAbstractAxis* x, QAbstractAxis* y);
 // Hides the legend entry of a series (e.g. the 2nd..nth join line of a multistart).
 void hideFromLegend(QChart* chart, QAbstractSeries* series);
+// The finite (t, v) pairs as points, widening [tlo, thi] and [lo, hi] to hold them.
+QList<QPointF> finitePoints(const std::vector<double>& t, const std::vector<double>& v, double& tlo, double& thi,
+                            double& lo, double& hi);
 
 }  // namespace camber::charts

@@ -146,6 +146,18 @@ TEST(Project, BadInputsAreRefusedWithPointerAndExpectation) {
   j = minimal(); j["outputs"] = {{"figures", "yes"}};   expectRefused(j, {"/outputs/figures", "true or false"});
 }
 
+TEST(Project, NumberTooLargeForADoubleIsAnInputError) {
+  const std::string path = ::testing::TempDir() + "/huge.json";
+  std::ofstream(path) << R"({"format": "camber-project/1", "set": {"k_f": 1e999}})";
+  try {
+    loadProject(path);
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("too large"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Project, NotJsonIsRefusedWithLineAndColumn) {
   const std::string path = ::testing::TempDir() + "/broken.json";
   std::ofstream(path) << "{\n  \"format\": \"camber-project/1\",\n  \"model\": \n}";

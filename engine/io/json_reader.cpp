@@ -22,6 +22,9 @@ nlohmann::json JsonIn::parseFile(const std::string& path) {
     }
     throw InputError(path, "line " + std::to_string(line) + ", column " + std::to_string(col),
                      std::string("invalid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // e.g. out_of_range 406: a number too large for a double (1e999); the parser gives no position.
+    throw InputError(path, "", std::string("invalid JSON (a number too large for a double?): ") + e.what());
   }
 }
 

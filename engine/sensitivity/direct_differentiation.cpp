@@ -113,15 +113,7 @@ class SensitivityOde : public MultibodyOde {
     std::vector<const double*> ptr;
     for (const auto& v : s) ptr.push_back(v.data());
     seed(ptr.data(), true);
-    a_.lu_value = &d_.lu_dep;
-    a_.phi_z_value = &d_.phi_z;
-    const auto& ind = d_.part.indep;
-    for (size_t i = 0; i < ind.size(); ++i) {
-      a_.z(ind[i]) = zi_[i];
-      a_.zd(ind[i]) = zdi_[i];
-    }
-    solvePosition(a_, t);
-    solveVelocity(a_);
+    positionVelocityStages(t);
     const size_t ns = params_.size(), nq = static_cast<size_t>(a_.z.size());
     dz.assign(ns, std::vector<double>(nq));
     dzd.assign(ns, std::vector<double>(nq));
@@ -148,14 +140,10 @@ class SensitivityOde : public MultibodyOde {
     return a_;
   }
 
- private:
-  // Position, velocity and force stages in AD; accelerations by the implicit function theorem
-  // on Maggi's equations: G(z̈_i, y, b) = Rᵀ (M z̈ - Q) = 0, so dz̈_i = -M̂⁻¹ dG with M̂ = Rᵀ M R
-  // factorized by the double evaluation at the same state and dG from ADOL-C at the double
-  // z̈_i (maggiResidual: recursive inverse dynamics, no dense AD linear algebra). The
-  // dependent accelerations' derivatives then follow from the acceleration constraints.
-  void implicitDynamics(double t, int ns) {
-    a_.lu_value = &d_.lu_dep;  // all solves with Φ_d in double (depSolve)
+  // The AD position and velocity stages at the seeded independent state (zi_, zdi_): the
+  // dependent coordinates and rates with their derivatives, every solve with Φ_d in double.
+  void positionVelocityStages(double t) {
+    a_.lu_value = &d_.lu_dep;
     a_.phi_z_value = &d_.phi_z;
     const auto& ind = d_.part.indep;
     for (size_t i = 0; i < ind.size(); ++i) {
@@ -164,6 +152,17 @@ class SensitivityOde : public MultibodyOde {
     }
     solvePosition(a_, t);
     solveVelocity(a_);
+  }
+
+ private:
+  // Position, velocity and force stages in AD; accelerations by the implicit function theorem
+  // on Maggi's equations: G(z̈_i, y, b) = Rᵀ (M z̈ - Q) = 0, so dz̈_i = -M̂⁻¹ dG with M̂ = Rᵀ M R
+  // factorized by the double evaluation at the same state and dG from ADOL-C at the double
+  // z̈_i (maggiResidual: recursive inverse dynamics, no dense AD linear algebra). The
+  // dependent accelerations' derivatives then follow from the acceleration constraints.
+  void implicitDynamics(double t, int ns) {
+    positionVelocityStages(t);
+    const auto& ind = d_.part.indep;
     biasAccelerations(a_);
     computeForces(a_);
     const Eigen::Index ni = static_cast<Eigen::Index>(ind.size());

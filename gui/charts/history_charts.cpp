@@ -188,13 +188,7 @@ QChart* timeHistoryChart(const Json& results, const std::string& maneuver, const
              maneuver + ": " + channelLabel(channel) + (objective.empty() ? "" : " (" + objective + ")") +
                  ", initial vs optimized",
              Qt::AlignBottom);
-  auto* ax = valueAxis("t  [s]");
-  auto* ay = valueAxis(channelLabel(channel) + "  [" + prettyUnit(unit) + "]");
-  setNiceRange(ax, tlo, thi, 10);
-  setPaddedRange(ay, lo, hi, 0.05);
-  chart->addAxis(ax, Qt::AlignBottom);
-  chart->addAxis(ay, Qt::AlignLeft);
-  for (QLineSeries* s : lines) addSeries(chart.get(), s, ax, ay);
+  attachTimeAxes(chart.get(), lines, channelLabel(channel) + "  [" + prettyUnit(unit) + "]", tlo, thi, lo, hi);
   return chart.release();
 }
 

@@ -131,13 +131,7 @@ QChart* sensitivityHistoryChart(const Json& sensitivity, size_t m, const std::st
   applyStyle(chart.get(),
              "Normalised sensitivity of " + channel + ": " + text(*man, "maneuver", "maneuver " + std::to_string(m + 1)),
              Qt::AlignBottom);
-  auto* ax = valueAxis("t  [s]");
-  auto* ay = valueAxis("normalised sensitivity ∂(" + channel + ")/∂x  [" + prettyUnit(unit) + "]");
-  setNiceRange(ax, tlo, thi, 10);
-  setPaddedRange(ay, lo, hi, 0.05);
-  chart->addAxis(ax, Qt::AlignBottom);
-  chart->addAxis(ay, Qt::AlignLeft);
-  for (QLineSeries* s : lines) addSeries(chart.get(), s, ax, ay);
+  attachTimeAxes(chart.get(), lines, "normalised sensitivity ∂(" + channel + ")/∂x  [" + prettyUnit(unit) + "]", tlo, thi, lo, hi);
   return chart.release();
 }
 

@@ -189,4 +189,15 @@ QList<QPointF> finitePoints(const std::vector<double>& t, const std::vector<doub
   return pts;
 }
 
+void attachTimeAxes(QChart* chart, const std::vector<QLineSeries*>& lines, const std::string& ylabel, double tlo, double thi,
+                    double lo, double hi) {
+  auto* ax = valueAxis("t  [s]");
+  auto* ay = valueAxis(ylabel);
+  setNiceRange(ax, tlo, thi, 10);
+  setPaddedRange(ay, lo, hi, 0.05);
+  chart->addAxis(ax, Qt::AlignBottom);
+  chart->addAxis(ay, Qt::AlignLeft);
+  for (QLineSeries* s : lines) addSeries(chart, s, ax, ay);
+}
+
 }  // namespace camber::charts

@@ -62,6 +62,9 @@ QLineSeries* lineSeries(const std::string& name, QRgb colour, double width = 2.0
 void addSeries(QChart* chart, QAbstractSeries* series, QAbstractAxis* x, QAbstractAxis* y);
 // Hides the legend entry of a series (e.g. the 2nd..nth join line of a multistart).
 void hideFromLegend(QChart* chart, QAbstractSeries* series);
+// Time axes (t [s], 10 intervals; y padded by 5 %) attached to the chart with every line on them.
+void attachTimeAxes(QChart* chart, const std::vector<QLineSeries*>& lines, const std::string& ylabel, double tlo, double thi,
+                    double lo, double hi);
 // The finite (t, v) pairs as points, widening [tlo, thi] and [lo, hi] to hold them.
 QList<QPointF> finitePoints(const std::vector<double>& t, const std::vector<double>& v, double& tlo, double& thi,
                             double& lo, double& hi);

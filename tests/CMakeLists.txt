@@ -4,8 +4,8 @@ include(GoogleTest)
 file(GLOB CAMBER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${CAMBER_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
-  # The report's test needs the Qt libraries: built only with the GUI.
-  if(name STREQUAL "test_report" AND NOT CAMBER_BUILD_GUI)
+  # Tests of the Qt side need the Qt libraries: built only with the GUI.
+  if(name MATCHES "^test_(report|gui|panels)" AND NOT CAMBER_BUILD_GUI)
     continue()
   endif()
   add_executable(${name} ${src})
@@ -16,6 +16,18 @@ foreach(src ${CAMBER_TEST_SOURCES})
     # The report reads results.json only: Qt and the report library, not the engine.
     target_link_libraries(${name} PRIVATE Camber::report GTest::gtest_main)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+  elseif(name MATCHES "^test_gui")
+    # The application (gui/app): QTest-style checks through GoogleTest, no display needed.
+    target_link_libraries(${name} PRIVATE Camber::gui_app Qt6::Test GTest::gtest)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+  elseif(name MATCHES "^test_panels")
+    # The result views (gui/panels) on results documents and runs.
+    target_link_libraries(${name} PRIVATE Camber::panels Qt6::Test GTest::gtest)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+  elseif(name MATCHES "^test_render")
+    # The 3D scene rendered off screen (OSMesa): real pixels, no display.
+    target_link_libraries(${name} PRIVATE Camber::offscreen GTest::gtest_main)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   else()
     target_link_libraries(${name} PRIVATE Camber::engine GTest::gtest_main)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)

@@ -1,5 +1,7 @@
 #include "engine/integration/simulation.hpp"
 
+#include "engine/core/run_control.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <functional>
@@ -190,7 +192,11 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
   bool end_out = false;
   int collapsed = 0;
   while (out_index <= n_out || !end_out) {
+    pollCancel();  // a front end's Cancel (engine/core/run_control.hpp): a step is milliseconds
     const double t = cv.step();
+    if (progressWanted())
+      reportProgress((t - opt.t_start) / (opt.t_end - opt.t_start),
+                     "t = " + formatNumber(std::min(t, opt.t_end)) + " s of " + formatNumber(opt.t_end) + " s");
     // Guard against a collapsed step size (CVODES keeps stepping in place near a configuration
     // where the equations are singular to working precision).
     const double h = cv.stats().last_step;

@@ -1,5 +1,7 @@
 #include "engine/optimization/optimizer.hpp"
 
+#include "engine/core/run_control.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -234,6 +236,7 @@ OptimizerRun runOptimizer(size_t n, const DesignFunction& f, const OptimizerSett
     } catch (const std::exception& ex) {
       out.result = std::string("FAILURE: ") + ex.what();
     }
+    pollCancel();  // NLopt swallows the callback's Cancelled as a forced stop: let it through
     if (r.best_feasible || out.evaluations >= s.max_evaluations || out.result == "MAXEVAL_REACHED" ||
         out.result == "FORCED_STOP")
       break;

@@ -187,15 +187,28 @@ StudySpec parseStudy(const JsonIn& j, size_t nobj, std::set<std::string>& names)
   return s;
 }
 
+Project buildProject(nlohmann::json doc, const std::string& path, const std::string& bytes);
+
 }  // namespace
 
 Project loadProject(const std::string& path) {
+  nlohmann::json doc = JsonIn::parseFile(path);
+  return buildProject(std::move(doc), path, readBytes(path));
+}
+
+Project parseProject(const nlohmann::json& doc, const std::string& path) {
+  return buildProject(doc, path, doc.dump(2) + "\n");
+}
+
+namespace {
+
+Project buildProject(nlohmann::json doc, const std::string& path, const std::string& bytes) {
   Project p;
   std::error_code ec;
   p.file = fs::weakly_canonical(fs::path(path), ec).string();
   if (p.file.empty()) p.file = path;
   p.dir = fs::path(p.file).parent_path().string();
-  p.document = JsonIn::parseFile(path);
+  p.document = std::move(doc);
   const JsonIn j(p.document, path);
   j.requireObject();
   j.allowKeys({"format", "name", "description", "model", "set", "maneuvers", "design", "constraints",
@@ -212,7 +225,7 @@ Project loadProject(const std::string& path) {
   if (j.has("set")) p.overrides = namedValues(j["set"], model);
 
   uint64_t h = 1469598103934665603ull;
-  fnv1a(h, readBytes(path));
+  fnv1a(h, bytes);
   fnv1a(h, readBytes(p.model_file));
 
   const JsonIn ms = j["maneuvers"];
@@ -314,14 +327,29 @@ Project loadProject(const std::string& path) {
 
   if (j.has("outputs")) {
     const JsonIn o = j["outputs"];
-    o.allowKeys({"figures", "html"});
+    o.allowKeys({"figures", "html", "frames"});
     if (o.has("figures")) p.figures = o["figures"].boolean();
     if (o.has("html")) p.html = o["html"].boolean();
+    if (o.has("frames")) {
+      const JsonIn f = o["frames"];
+      f.allowKeys({"count", "size", "camera", "forces"});
+      if (f.has("count")) p.frames.count = wholeNumber(f["count"], 0, 100);
+      if (f.has("size")) {
+        const JsonIn sz = f["size"];
+        if (!sz.json().is_array() || sz.size() != 2) sz.fail("expected [width, height] in pixels");
+        p.frames.width = wholeNumber(sz.at(0), 16, 8192);
+        p.frames.height = wholeNumber(sz.at(1), 16, 8192);
+      }
+      if (f.has("camera")) p.frames.camera = oneOf(f["camera"], {"chase", "side", "top", "iso"});
+      if (f.has("forces")) p.frames.forces = f["forces"].boolean();
+    }
   }
   char buf[32];
   std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
   p.hash = buf;
   return p;
 }
+
+}  // namespace
 
 }  // namespace camber

@@ -85,6 +85,13 @@ struct Project {
   Normalisation normalisation = Normalisation::Initial;
   std::vector<StudySpec> studies;
   bool figures = true, html = true;
+  // outputs.frames: frames of each maneuver rendered off screen into the report (count 0: none).
+  struct Frames {
+    int count = 0;                 // frames per maneuver, evenly spaced over the run
+    int width = 960, height = 540;  // [pixels]
+    std::string camera = "chase";  // chase | side | top | iso
+    bool forces = false;           // tire forces as arrows
+  } frames;
   std::string hash;  // of the project file and every file it names ("fnv1a64:..."")
   nlohmann::json document;  // the file as read (echoed into results)
 };
@@ -92,5 +99,9 @@ struct Project {
 // Load and validate (InputError with the file, the JSON pointer and what was expected). The
 // model file and every maneuver file are loaded too, so a project that loads can run.
 Project loadProject(const std::string& path);
+// The same from a document in memory (an edited project not yet saved): `path` names the file in
+// messages and anchors relative paths; the hash is that of the document saved as
+// ProjectDocument::text() writes it (2-space indent and a final newline).
+Project parseProject(const nlohmann::json& doc, const std::string& path);
 
 }  // namespace camber

@@ -1,5 +1,7 @@
 #include "engine/study/evaluator.hpp"
 
+#include "engine/core/run_control.hpp"
+
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -107,6 +109,8 @@ DesignEvaluation VehicleEvaluator::evaluate(const std::vector<double>& x, bool g
   for (const DesignVariable& v : vars_) params.push_back(v.param);
   for (size_t i = 0; i < p_->maneuvers.size() && e.ok; ++i) {
     const Maneuver& man = p_->maneuvers[i].maneuver;
+    const double nm = static_cast<double>(p_->maneuvers.size());
+    ProgressScope scope(man.name, static_cast<double>(i) / nm, static_cast<double>(i + 1) / nm);
     try {
       const Model m = modelAt(x, i);
       const Evaluation ev = evaluateManeuver(m, man, gradient ? params : std::vector<int>{}, p_->constraint_options);

@@ -1,5 +1,7 @@
 #include "engine/study/executor.hpp"
 
+#include "engine/core/run_control.hpp"
+
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -25,6 +27,8 @@ class SerialExecutor : public Executor {
       nlohmann::json r;
       try {
         r = work(i, on_record);
+      } catch (const Cancelled&) {
+        throw;  // the user stopped the run: not a task's failure
       } catch (const std::exception& e) {
         r = {{"error", e.what()}};
       }

@@ -69,72 +69,87 @@ void registerSensitivity(CLI::App& app) {
     opt.integrator.sensitivity_error_control = !no_errcon;
     const std::vector<int> sel = selectParameters(m, splitCommaList(params));
     namespace fs = std::filesystem;
+    // The folder is replaced as a whole at the end (complete or unchanged): refuse one that holds
+    // anything this command did not write, before the run.
     std::error_code ec;
-    fs::create_directories(out, ec);
-    if (ec || !fs::is_directory(out)) throw InputError(out, "--out", "cannot create the output folder: " + ec.message());
+    if (fs::exists(fs::symlink_status(out, ec))) {
+      if (!fs::is_directory(fs::symlink_status(out, ec)))
+        throw InputError(out, "--out", "exists and is not a folder: give a new or empty folder");
+      for (const auto& f : fs::directory_iterator(out, ec)) {
+        const std::string n = f.path().filename().string();
+        const bool ours = n == "states.csv" || n == "ranking.json" ||
+                          (n.rfind("d_", 0) == 0 && n.size() > 6 && n.substr(n.size() - 4) == ".csv");
+        if (!ours || !f.is_regular_file())
+          throw InputError(out, "--out", "the folder holds \"" + escapeForMessage(n) +
+                                             "\", which this command did not write; results replace the folder as a "
+                                             "whole: give a new or empty folder");
+      }
+    }
     const SensitivityMethod how = method == "tape"      ? SensitivityMethod::Tape
                                   : method == "full-ad" ? SensitivityMethod::FullAD
                                                         : SensitivityMethod::ImplicitDynamics;
     const SensitivityResult r = simulateWithSensitivities(m, opt, sel, how);
     const std::vector<RankEntry> rank = rankParameters(m, r);
-    // States (as camber simulate writes them).
-    writeResultsCsv((fs::path(out) / "states.csv").string(), r.simulation);
-    // One CSV per parameter: t, then d<channel>/d<parameter>.
-    const auto& t = r.simulation.find("t")->values;
-    for (size_t j = 0; j < sel.size(); ++j) {
-      const Parameter& p = m.parameters[static_cast<size_t>(sel[j])];
-      writeFileAtomically((fs::path(out) / ("d_" + p.name + ".csv")).string(), [&](std::ostream& os) {
-        os << "t";
-        for (size_t c = 0; c < r.names.size(); ++c) os << ",d" << r.names[c] << "/d" << p.name;
-        os << "\n";
-        std::string row;
-        for (size_t k = 0; k < t.size(); ++k) {
-          row.clear();
-          appendCsvNumber(row, t[k], 10);
-          for (size_t c = 0; c < r.names.size(); ++c) {
-            row += ',';
-            appendCsvNumber(row, r.values[j][c][k], 10);
+    writeDirectoryAtomically(out, [&](const std::string& dir) {
+      // States (as camber simulate writes them).
+      writeResultsCsv((fs::path(dir) / "states.csv").string(), r.simulation);
+      // One CSV per parameter: t, then d<channel>/d<parameter>.
+      const auto& t = r.simulation.find("t")->values;
+      for (size_t j = 0; j < sel.size(); ++j) {
+        const Parameter& p = m.parameters[static_cast<size_t>(sel[j])];
+        writeFileAtomically((fs::path(dir) / ("d_" + p.name + ".csv")).string(), [&](std::ostream& os) {
+          os << "t";
+          for (size_t c = 0; c < r.names.size(); ++c) os << ",d" << r.names[c] << "/d" << p.name;
+          os << "\n";
+          std::string row;
+          for (size_t k = 0; k < t.size(); ++k) {
+            row.clear();
+            appendCsvNumber(row, t[k], 10);
+            for (size_t c = 0; c < r.names.size(); ++c) {
+              row += ',';
+              appendCsvNumber(row, r.values[j][c][k], 10);
+            }
+            row += '\n';
+            os.write(row.data(), static_cast<std::streamsize>(row.size()));
           }
-          row += '\n';
-          os.write(row.data(), static_cast<std::streamsize>(row.size()));
-        }
-      });
-    }
-    // Units of every column, and the ranking.
-    nlohmann::json units = nlohmann::json::object(), table = nlohmann::json::array();
-    for (size_t j = 0; j < sel.size(); ++j) {
-      const Parameter& p = m.parameters[static_cast<size_t>(sel[j])];
-      for (size_t c = 0; c < r.names.size(); ++c)
-        units["d" + r.names[c] + "/d" + p.name] = ratioUnit(r.units[c], p.unit);
-    }
-    int i = 1;
-    for (const RankEntry& e : rank) {
-      const Parameter& p = m.parameters[static_cast<size_t>(e.param)];
-      table.push_back({{"rank", i++},
-                       {"parameter", e.name},
-                       {"unit", e.unit},
-                       {"value", p.value},
-                       {"lower", p.lower},
-                       {"upper", p.upper},
-                       {"max_abs_normalised_sensitivity", e.normalised},
-                       {"normalised_unit", "m or rad (per unit of the normalised parameter, eq. 14)"},
-                       {"raw_sensitivity", e.raw},
-                       {"coordinate", e.coordinate},
-                       {"time_s", e.time},
-                       {"max_abs_relative_sensitivity", e.relative},
-                       {"relative_coordinate", e.relative_coordinate}});
-    }
-    const nlohmann::json doc = {{"model", m.name},
-                                {"maneuver", man.name},
-                                {"integrator", {{"rtol", opt.integrator.rtol}, {"atol", opt.integrator.atol},
-                                                {"sensitivity_error_control", opt.integrator.sensitivity_error_control},
-                                                {"method", method}}},
-                                {"steps", r.simulation.stats.steps},
-                                {"sensitivity_rhs_evaluations", r.simulation.stats.sens_rhs_evals},
-                                {"wall_seconds", r.simulation.wall_seconds},
-                                {"ranking", table},
-                                {"units", units}};
-    writeFileAtomically((fs::path(out) / "ranking.json").string(), [&](std::ostream& os) { os << doc.dump(1) << "\n"; });
+        });
+      }
+      // Units of every column, and the ranking.
+      nlohmann::json units = nlohmann::json::object(), table = nlohmann::json::array();
+      for (size_t j = 0; j < sel.size(); ++j) {
+        const Parameter& p = m.parameters[static_cast<size_t>(sel[j])];
+        for (size_t c = 0; c < r.names.size(); ++c)
+          units["d" + r.names[c] + "/d" + p.name] = ratioUnit(r.units[c], p.unit);
+      }
+      int i = 1;
+      for (const RankEntry& e : rank) {
+        const Parameter& p = m.parameters[static_cast<size_t>(e.param)];
+        table.push_back({{"rank", i++},
+                         {"parameter", e.name},
+                         {"unit", e.unit},
+                         {"value", p.value},
+                         {"lower", p.lower},
+                         {"upper", p.upper},
+                         {"max_abs_normalised_sensitivity", e.normalised},
+                         {"normalised_unit", "m or rad (per unit of the normalised parameter, eq. 14)"},
+                         {"raw_sensitivity", e.raw},
+                         {"coordinate", e.coordinate},
+                         {"time_s", e.time},
+                         {"max_abs_relative_sensitivity", e.relative},
+                         {"relative_coordinate", e.relative_coordinate}});
+      }
+      const nlohmann::json doc = {{"model", m.name},
+                                  {"maneuver", man.name},
+                                  {"integrator", {{"rtol", opt.integrator.rtol}, {"atol", opt.integrator.atol},
+                                                  {"sensitivity_error_control", opt.integrator.sensitivity_error_control},
+                                                  {"method", method}}},
+                                  {"steps", r.simulation.stats.steps},
+                                  {"sensitivity_rhs_evaluations", r.simulation.stats.sens_rhs_evals},
+                                  {"wall_seconds", r.simulation.wall_seconds},
+                                  {"ranking", table},
+                                  {"units", units}};
+      writeFileAtomically((fs::path(dir) / "ranking.json").string(), [&](std::ostream& os) { os << doc.dump(1) << "\n"; });
+    });
     printRanking(m.name + ", " + man.name + ": parameters by maximum absolute position sensitivity", rank);
     const IntegratorStats& st = r.simulation.stats;
     std::printf("integrator: %ld steps (%ld error-test failures, %ld of them in the sensitivities), %ld Newton "

@@ -1,5 +1,6 @@
 #pragma once
 // Command-line helpers shared by the subcommands.
+#include <cmath>
 #include <map>
 #include <string>
 #include <vector>
@@ -31,9 +32,10 @@ inline std::map<std::string, double> parseSets(const std::vector<std::string>& s
       size_t used = 0;
       const double v = std::stod(s.substr(eq + 1), &used);
       if (used != s.size() - eq - 1) throw std::invalid_argument("trailing");
+      if (!std::isfinite(v)) throw std::invalid_argument("not finite");
       out[s.substr(0, eq)] = v;
     } catch (const std::exception&) {
-      throw InputError("", "--set " + s, "the value after '=' is not a number");
+      throw InputError("", "--set " + s, "the value after '=' is not a finite number (SI units)");
     }
   }
   return out;

@@ -19,6 +19,24 @@ inline std::string formatNumber(double v) {
   return buf;
 }
 
+// User text echoed in a message with control characters and non-ASCII bytes as \xNN, so that a
+// message never carries raw input bytes to the terminal; at most 80 characters kept.
+inline std::string escapeForMessage(const std::string& text) {
+  std::string out;
+  for (size_t i = 0; i < text.size() && i < 80; ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out.push_back(static_cast<char>(c));
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out.append(buf);
+    }
+  }
+  if (text.size() > 80) out.append("...");
+  return out;
+}
+
 class InputError : public std::runtime_error {
  public:
   InputError(std::string file, std::string where, std::string what)

@@ -1,5 +1,6 @@
 #include "engine/integration/cvodes_integrator.hpp"
 
+#include <cstdlib>
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -13,6 +14,16 @@
 #include "engine/core/errors.hpp"
 
 namespace camber {
+
+namespace {
+// CVodeGetReturnFlagName returns a malloc'ed string that the caller owns: copy and free it.
+std::string flagName(int flag) {
+  char* n = CVodeGetReturnFlagName(flag);
+  std::string s = n ? n : "unknown CVODES flag " + std::to_string(flag);
+  std::free(n);
+  return s;
+}
+}  // namespace
 
 struct CvodesIntegrator::Impl {
   OdeSystem* sys = nullptr;
@@ -69,7 +80,7 @@ struct CvodesIntegrator::Impl {
     self->last_cvodes_message = std::string(function) + ": " + msg;
   }
   void check(int flag, const char* what) const {
-    if (flag < 0) throw NumericalError(0.0, std::string("CVODES set-up failed in ") + what + " (" + CVodeGetReturnFlagName(flag) + ")");
+    if (flag < 0) throw NumericalError(0.0, std::string("CVODES set-up failed in ") + what + " (" + flagName(flag) + ")");
   }
 };
 
@@ -117,7 +128,7 @@ double CvodesIntegrator::step() {
   p.last_rhs_error.clear();
   const int flag = CVode(p.mem, t_ + 1.0, p.y, &tret, CV_ONE_STEP);
   if (flag < 0) {
-    std::string cause = std::string(CVodeGetReturnFlagName(flag));
+    std::string cause = std::string(flagName(flag));
     if (!p.last_cvodes_message.empty()) cause += ": " + p.last_cvodes_message;
     if (!p.last_rhs_error.empty()) cause += "; last equation-of-motion failure: " + p.last_rhs_error;
     sunrealtype tcur = t_;
@@ -150,7 +161,7 @@ void CvodesIntegrator::interpolateSensitivities(double t, std::vector<std::vecto
     N_Vector v = N_VMake_Serial(p.n, s[static_cast<size_t>(j)].data(), p.ctx);
     const int flag = CVodeGetSensDky1(p.mem, t, 0, j, v);
     N_VDestroy(v);
-    if (flag < 0) throw NumericalError(t, std::string("sensitivity dense output failed: ") + CVodeGetReturnFlagName(flag));
+    if (flag < 0) throw NumericalError(t, std::string("sensitivity dense output failed: ") + flagName(flag));
   }
 }
 
@@ -165,7 +176,7 @@ void CvodesIntegrator::interpolate(double t, double* y) const {
   N_Vector v = N_VMake_Serial(p_->n, y, p_->ctx);
   const int flag = CVodeGetDky(p_->mem, t, 0, v);
   N_VDestroy(v);
-  if (flag < 0) throw NumericalError(t, std::string("dense output failed: ") + CVodeGetReturnFlagName(flag));
+  if (flag < 0) throw NumericalError(t, std::string("dense output failed: ") + flagName(flag));
 }
 
 void CvodesIntegrator::reinit(double t, const double* y) {

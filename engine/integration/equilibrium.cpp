@@ -115,7 +115,12 @@ class Equations {
   std::vector<double> y_;
 };
 
-double maxAbs(const VecX<double>& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+// Largest magnitude; NaN when any entry is NaN (Eigen's maxCoeff would skip it and let a
+// non-finite residual pass the convergence test).
+double maxAbs(const VecX<double>& v) {
+  if (!v.allFinite()) return std::numeric_limits<double>::quiet_NaN();
+  return v.size() ? v.cwiseAbs().maxCoeff() : 0.0;
+}
 
 // Three significant digits (for explanations; formatNumber gives six).
 std::string short3(double v) {
@@ -262,6 +267,9 @@ EquilibriumReport solveEquilibrium(Data<double>& d, const EquilibriumOptions& o)
   //    iterations; otherwise the continuation below starts afresh from the initial guess.
   VecX<double> u = u0;
   const VecX<double> r0 = eq.residual(u0);
+  if (!r0.allFinite() || !u0.allFinite())
+    throw NumericalError(0.0, at_speed + ": the equilibrium equations are not finite (NaN or infinite) at the initial "
+                                         "guess: a speed or parameter far outside what the model can represent");
   VecX<double> r = r0;
   bool newton_ok = false;
   for (rep.iterations = 0; rep.iterations < o.max_iterations; ++rep.iterations) {

@@ -135,6 +135,12 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
   double res = 0;
   for (Eigen::Index i = 0; i < d.phi.size(); ++i) res += d.phi(i) * d.phi(i);
   add("residual.position", "m", std::sqrt(res));
+  // A NaN or an infinity anywhere in the state, a force or an output ends the run (exit 3 from
+  // the command line) with the time and the first quantity that went non-finite.
+  for (size_t i = 0; i < vals.size(); ++i)
+    if (!std::isfinite(vals[i]))
+      throw NumericalError(d.t, "output channel " + names[i].first + " is " + (std::isnan(vals[i]) ? "NaN" : "infinite") +
+                                    " (the state, a force or a derived quantity went non-finite)");
   if (out.empty())
     for (auto& [n, u] : names) out.push_back(Channel{n, u, {}});
   for (size_t i = 0; i < vals.size(); ++i) out[i].values.push_back(vals[i]);
@@ -158,6 +164,12 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt) { return
 SimulationResult simulate(const Model& m, const SimulationOptions& opt, SimulationHooks* hooks) {
   if (!(opt.t_end > opt.t_start)) throw InputError("", "--t-end", "end time must be after the start time");
   if (!(opt.dt_out > 0)) throw InputError("", "--dt-out", "output interval must be positive [s]");
+  // The number of samples is known before the run: refuse what cannot be held (and what a
+  // float-to-integer conversion could not even count).
+  const double samples = (opt.t_end - opt.t_start) / opt.dt_out + 2;
+  if (!(samples <= opt.max_samples))
+    throw InputError("", "--dt-out", "the run would record " + formatNumber(samples) + " samples per channel ((t_end - t_start) / dt_out); at most " +
+                                         formatNumber(opt.max_samples) + " (--max-samples) are allowed: use a larger output interval");
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult res;
   Data<double> d(m);

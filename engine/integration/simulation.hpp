@@ -46,6 +46,7 @@ struct SimulationOptions {
   double repartition_ratio = 0.1;  // re-choose when rcond(Φ_d) falls below this × its value at choice
   bool start_in_equilibrium = false;  // vehicles: start from steady straight running
   double equilibrium_speed = 0.0;     // [m/s]
+  double max_samples = 1e7;           // output samples per channel a run may record (memory bound)
 };
 
 // One output channel: a name (see docs/model-format.md for the naming), unit, and values.

@@ -1,10 +1,79 @@
 #include "engine/io/json_reader.hpp"
 
+#include <vector>
+#include <set>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
 namespace camber {
+
+namespace {
+
+struct DuplicateKey {
+  std::string pointer, key;
+};
+
+// Parses `text`, refusing an object that holds a key twice (nlohmann keeps the last one silently).
+// A parser callback follows the nesting to name the duplicate's JSON pointer.
+nlohmann::json parseRefusingDuplicates(const std::string& text) {
+  struct Frame {
+    bool array = false;
+    size_t index = 0;
+    std::set<std::string> keys;
+    std::string key;
+  };
+  std::vector<Frame> stack;
+  auto done = [&] {
+    if (!stack.empty() && stack.back().array) ++stack.back().index;
+  };
+  auto escape = [](const std::string& k) {  // RFC 6901
+    std::string out;
+    for (char c : k) {
+      if (c == '~') out.append("~0");
+      else if (c == '/') out.append("~1");
+      else out.push_back(c);
+    }
+    return out;
+  };
+  using E = nlohmann::json::parse_event_t;
+  nlohmann::json::parser_callback_t cb = [&](int, E event, nlohmann::json& parsed) {
+    switch (event) {
+      case E::object_start:
+      case E::array_start:
+        stack.push_back(Frame{event == E::array_start, 0, {}, {}});
+        break;
+      case E::key: {
+        Frame& f = stack.back();
+        const std::string k = parsed.get<std::string>();
+        if (!f.keys.insert(k).second) {
+          std::string ptr;
+          for (size_t i = 0; i + 1 < stack.size(); ++i) {
+            ptr.push_back('/');
+            ptr.append(stack[i].array ? std::to_string(stack[i].index) : escape(stack[i].key));
+          }
+          ptr.push_back('/');
+          ptr.append(escape(k));
+          throw DuplicateKey{ptr, k};
+        }
+        f.key = k;
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        stack.pop_back();
+        done();
+        break;
+      case E::value:
+        done();
+        break;
+    }
+    return true;
+  };
+  return nlohmann::json::parse(text, cb);
+}
+
+}  // namespace
 
 nlohmann::json JsonIn::parseFile(const std::string& path) {
   std::ifstream in(path);
@@ -13,7 +82,9 @@ nlohmann::json JsonIn::parseFile(const std::string& path) {
   ss << in.rdbuf();
   const std::string text = ss.str();
   try {
-    return nlohmann::json::parse(text);
+    return parseRefusingDuplicates(text);
+  } catch (const DuplicateKey& d) {
+    throw InputError(path, d.pointer, "duplicate key \"" + d.key + "\" (a key may appear once per object; the parser would keep the last)");
   } catch (const nlohmann::json::parse_error& e) {
     // Convert the byte offset into a line and column.
     size_t line = 1, col = 1;

@@ -1,5 +1,7 @@
 #include "engine/io/model_loader.hpp"
 
+#include "engine/io/atomic_file.hpp"
+
 #include <Eigen/Eigenvalues>
 #include <filesystem>
 #include <functional>
@@ -9,6 +11,17 @@
 #include "engine/model/time_function.hpp"
 
 namespace camber {
+namespace {
+
+// Names become channel names (CSV headers) and file names (sensitivity outputs): safe characters only.
+void checkName(const JsonIn& where, const char* kind, const std::string& name) {
+  if (!isSafeFileComponent(name))
+    where.fail(std::string("the ") + kind + " name \"" + escapeForMessage(name) +
+               "\" may hold only letters, digits, '_', '-', '.', '+' and '=' (1 to 200 characters): names become "
+               "channel and file names");
+}
+
+}  // namespace
 namespace {
 
 Road parseRoad(const JsonIn& j, const Model& m) {
@@ -174,6 +187,7 @@ class Builder {
         p.allowKeys({"value", "unit", "description", "lower", "upper", "design"});
         Parameter par;
         par.name = it.key();
+        checkName(p, "parameter", par.name);
         par.value = p["value"].number();
         par.unit = p.has("unit") ? p["unit"].string() : "";
         par.description = p.has("description") ? p["description"].string() : "";
@@ -211,6 +225,7 @@ class Builder {
       b.allowKeys({"name", "mass", "com", "inertia", "shape", "description"});
       Body bd;
       bd.name = b["name"].string();
+      checkName(b["name"], "body", bd.name);
       if (bd.name == "ground") b["name"].fail("\"ground\" is reserved for the fixed frame");
       if (!names.insert(bd.name).second) b["name"].fail("duplicate body name \"" + bd.name + "\"");
       bd.mass = b["mass"].real(m_);
@@ -290,6 +305,7 @@ class Builder {
                    "initial_rate", "cut", "description"});
       Joint jt;
       jt.name = j["name"].string();
+      checkName(j["name"], "joint", jt.name);
       if (!names.insert(jt.name).second) j["name"].fail("duplicate joint name \"" + jt.name + "\"");
       jt.type = parseJointType(j["type"]);
       jt.parent = bodyRef(j["parent"]);
@@ -453,6 +469,7 @@ class Builder {
       if (type != "distance") c["type"].fail("unknown constraint type \"" + type + "\" (expected distance)");
       Constraint con;
       con.name = c.has("name") ? c["name"].string() : "constraint" + std::to_string(i);
+      checkName(c, "constraint", con.name);
       con.kind = "distance";
       con.first_row = m_.ncons();
       m_.constraints.push_back(con);
@@ -508,6 +525,7 @@ class Builder {
       ForceElement e;
       const std::string type = f["type"].string();
       e.name = f.has("name") ? f["name"].string() : type + std::to_string(i);
+      checkName(f, "force element", e.name);
       e.damping = Real{};
       e.preload = Real{};
       e.free_length = Real{};

@@ -6,6 +6,9 @@
 
 namespace camber {
 
+// More bump pairs than any test track holds: refused rather than converted past int's range.
+constexpr int kMaxBumps = 10000;
+
 Maneuver loadManeuver(const std::string& path) { return parseManeuver(JsonIn::parseFile(path), path, ""); }
 
 Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const std::string& pointer) {
@@ -58,7 +61,9 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
     const double x0 = b["first_x"].number(), sp = b["spacing"].positive(), len = b["length"].positive();
     const double h = b["height"].positive();
     const double count = b["count"].positive();
-    if (count != std::floor(count)) b["count"].fail("expected a whole number of bump pairs");
+    if (count != std::floor(count) || count > kMaxBumps)
+      b["count"].fail("expected a whole number of bump pairs from 1 to " + std::to_string(kMaxBumps) + ", found " +
+                      formatNumber(count));
     if (sp <= len) b["spacing"].fail("bumps overlap: spacing must exceed the bump length [m]");
     for (int i = 0; i < static_cast<int>(count); ++i) m.road.bumps.push_back(SpeedBump{x0 + i * sp, len, h});
     validateRoad(m.road, path, pointer + "/bumps");

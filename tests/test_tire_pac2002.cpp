@@ -543,6 +543,28 @@ TEST_F(TirErrors, MissingFnominNamesTheKey) {
   EXPECT_NE(std::string(e.what()).find("required key FNOMIN"), std::string::npos) << e.what();
 }
 
+// A file cut anywhere before its last force-making coefficient is refused (never a tire that
+// gives no force), and the message names what is missing; the whole file still loads.
+TEST_F(TirErrors, TruncatedFilesAreRefused) {
+  const int last = std::max({lineOf("PKX1"), lineOf("PDY1"), lineOf("PKY1"), lineOf("QBZ1")});
+  ASSERT_GT(last, 0);
+  for (double share : {0.1, 0.25, 0.4, 0.6, 0.8}) {
+    const size_t keep = static_cast<size_t>(share * static_cast<double>(last - 1));
+    const std::vector<std::string> cut(lines_.begin(), lines_.begin() + static_cast<long>(keep));
+    const auto e = loadError(write("cut.tir", cut));
+    EXPECT_NE(std::string(e.what()).find("cut.tir"), std::string::npos) << e.what();
+    EXPECT_TRUE(std::string(e.what()).find("missing") != std::string::npos) << share << ": " << e.what();
+  }
+  for (const char* key : {"PDY1", "PKY1", "PDX1", "PKX1"}) {
+    auto l = lines_;
+    l.erase(l.begin() + (lineOf(key) - 1));
+    const auto e = loadError(write("no_key.tir", l));
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no force"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(camber::loadTirFile(write("whole.tir", lines_)));
+}
+
 TEST_F(TirErrors, NonExistentFile) {
   const auto path = dir_ / "does_not_exist.tir";
   const auto e = loadError(path);

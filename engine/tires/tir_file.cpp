@@ -358,6 +358,23 @@ class TirParser {
         throw InputError(p_.file, key,
                          std::string("required key ") + key + " (section [" + sec +
                              "]) is missing");
+    // Missing coefficients default to 0, but without these the Magic Formula gives no force at
+    // all: a truncated or incomplete file, refused by name rather than run with zero forces.
+    const std::pair<const char*, const char*> force_making[] = {
+        {"PCX1", "LONGITUDINAL_COEFFICIENTS"}, {"PDX1", "LONGITUDINAL_COEFFICIENTS"},
+        {"PKX1", "LONGITUDINAL_COEFFICIENTS"}, {"PCY1", "LATERAL_COEFFICIENTS"},
+        {"PDY1", "LATERAL_COEFFICIENTS"},      {"PKY1", "LATERAL_COEFFICIENTS"},
+        {"PKY2", "LATERAL_COEFFICIENTS"},      {"QBZ1", "ALIGNING_COEFFICIENTS"}};
+    std::string missing, sections;
+    for (const auto& [key, sec] : force_making)
+      if (!seen_.count(key)) {
+        missing += std::string(missing.empty() ? "" : ", ") + key;
+        if (sections.find(sec) == std::string::npos) sections += std::string(sections.empty() ? "[" : ", [") + sec + "]";
+      }
+    if (!missing.empty())
+      throw InputError(p_.file, "line " + std::to_string(line_) + " (end of file)",
+                       "the coefficients " + missing + " of " + sections +
+                           " are missing: without them the tire gives no force (is the file truncated?)");
   }
 
   void requirePositive(const char* key, double v, const char* unit) const {

@@ -45,9 +45,9 @@ void registerEvaluate(CLI::App& app) {
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
   cmd->add_flag("--gradient", gradient, "Also the derivatives with respect to the chosen parameters (direct differentiation)");
   cmd->add_option("--params", params, "design, all, or a comma-separated list of names")->capture_default_str();
-  cmd->add_option("--grip-limit", oo.grip_limit, "Largest friction utilisation allowed [-]")->capture_default_str();
-  cmd->add_option("--min-load", oo.min_load, "Smallest tire vertical load allowed [N]")->capture_default_str();
-  cmd->add_option("--ks-rho", oo.ks_rho, "Kreisselmeier-Steinhauser aggregation parameter [-]")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--grip-limit", oo.grip_limit, "Largest friction utilisation allowed [-]")->capture_default_str()->check(kFinitePositive);
+  cmd->add_option("--min-load", oo.min_load, "Smallest tire vertical load allowed [N]")->capture_default_str()->check(kFinite);
+  cmd->add_option("--ks-rho", oo.ks_rho, "Kreisselmeier-Steinhauser aggregation parameter [-]")->capture_default_str()->check(kFinitePositive);
   cmd->callback([] {
     const Maneuver man = loadManeuver(maneuver);
     if (man.kind == Maneuver::Kind::Straight)

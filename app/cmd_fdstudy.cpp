@@ -134,15 +134,15 @@ void registerFdStudy(CLI::App& app) {
   cmd->add_option("--channel", channels, "Channel(s), comma-separated: q.<coord>, qd.<coord>, pos.<body>.x|y|z")
       ->capture_default_str();
   cmd->add_option("--steps", steps_s, "Relative steps h/|b|, comma-separated (default 1e-1,1e-2,...,1e-12)");
-  cmd->add_option("--t-end", t_end, "End time [s] (default: the maneuver's)")->check(CLI::PositiveNumber);
-  cmd->add_option("--rtol", rtol, "Relative tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);
-  cmd->add_option("--atol", atol, "Absolute tolerance (default: the maneuver's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--t-end", t_end, "End time [s] (default: the maneuver's)")->check(kFinitePositive);
+  cmd->add_option("--rtol", rtol, "Relative tolerance (default: the maneuver's)")->check(kFinitePositive);
+  cmd->add_option("--atol", atol, "Absolute tolerance (default: the maneuver's)")->check(kFinitePositive);
   cmd->add_option("--ad-rtol", ad_rtol, "Relative tolerance of the AD reference run (default: as the FD runs)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositive);
   cmd->add_option("--ad-atol", ad_atol, "Absolute tolerance of the AD reference run (default: as the FD runs)")
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositive);
   cmd->add_option("--tol", tol, "Relative error the summary counts as acceptable")->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(kFinitePositive);
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
   cmd->add_option("--out", out, "Result file (.csv)")->required();
   cmd->callback([] {

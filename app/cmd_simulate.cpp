@@ -17,11 +17,11 @@ void registerSimulate(CLI::App& app) {
   cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON): road, steering, speed, times")->check(CLI::ExistingFile);
   static double t_end = 0, dt_out = 0;
-  cmd->add_option("--t-end", t_end, "End time [s] (required without --maneuver)")->check(CLI::PositiveNumber);
-  cmd->add_option("--dt-out", dt_out, "Output interval [s] (required without --maneuver)")->check(CLI::PositiveNumber);
-  cmd->add_option("--rtol", opt.integrator.rtol, "Relative tolerance of the integrator")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--atol", opt.integrator.atol, "Absolute tolerance of the integrator")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--max-step", opt.integrator.max_step, "Largest integrator step [s] (0: no limit)")->capture_default_str();
+  cmd->add_option("--t-end", t_end, "End time [s] (required without --maneuver)")->check(kFinitePositive);
+  cmd->add_option("--dt-out", dt_out, "Output interval [s] (required without --maneuver)")->check(kFinitePositive);
+  cmd->add_option("--rtol", opt.integrator.rtol, "Relative tolerance of the integrator")->capture_default_str()->check(kFinitePositive);
+  cmd->add_option("--atol", opt.integrator.atol, "Absolute tolerance of the integrator")->capture_default_str()->check(kFinitePositive);
+  cmd->add_option("--max-step", opt.integrator.max_step, "Largest integrator step [s] (0: no limit)")->capture_default_str()->check(kFiniteNonNegative);
   cmd->add_option("--out", out, "Result file (.csv or .json)")->required();
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
   cmd->callback([cmd] {

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "app/options.hpp"
 #include "app/commands.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/integration/equilibrium.hpp"
@@ -185,7 +186,7 @@ void registerEquilibrium(CLI::App& app) {
   static double max_hz = 20.0;
   cmd->add_option("MODEL", model, "Vehicle model file (JSON)")->required();
   cmd->add_option("--maneuver", maneuver, "Maneuver whose speed and road apply")->required();
-  cmd->add_option("--max-hz", max_hz, "Highest mode frequency listed [Hz]")->capture_default_str();
+  cmd->add_option("--max-hz", max_hz, "Highest mode frequency listed [Hz]")->capture_default_str()->check(kFinitePositive);
   cmd->callback([] {
     const Maneuver man = loadManeuver(maneuver);
     const Model m = applyManeuver(loadModel(model), man);

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "app/options.hpp"
 #include "app/commands.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/tires/pac2002.hpp"
@@ -15,16 +16,16 @@ void registerTire(CLI::App& app) {
   static double fz = 0, kappa = 0, alpha = 0, gamma = 0, vx = 16.7, from = 0, to = 0;
   static int points = 41;
   cmd->add_option("tir", file, "Tire property file (.tir, PAC2002)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--fz", fz, "Vertical load [N]")->required();
-  cmd->add_option("--kappa", kappa, "Longitudinal slip [-]")->capture_default_str();
-  cmd->add_option("--alpha", alpha, "Slip angle [rad]")->capture_default_str();
-  cmd->add_option("--gamma", gamma, "Inclination (camber) angle [rad]")->capture_default_str();
-  cmd->add_option("--vx", vx, "Forward speed of the wheel centre [m/s]")->capture_default_str();
+  cmd->add_option("--fz", fz, "Vertical load [N], > 0")->required()->check(kFinitePositive);
+  cmd->add_option("--kappa", kappa, "Longitudinal slip [-]")->capture_default_str()->check(kFinite);
+  cmd->add_option("--alpha", alpha, "Slip angle [rad]")->capture_default_str()->check(kFinite);
+  cmd->add_option("--gamma", gamma, "Inclination (camber) angle [rad]")->capture_default_str()->check(kFinite);
+  cmd->add_option("--vx", vx, "Forward speed of the wheel centre [m/s]")->capture_default_str()->check(kFinite);
   cmd->add_option("--side", side, "Mounted side: file (the file's TYRESIDE), left or right")
       ->check(CLI::IsMember({"file", "left", "right"}))->capture_default_str();
   cmd->add_option("--sweep", sweep, "Print a CSV curve over alpha [rad] or kappa [-]")->check(CLI::IsMember({"alpha", "kappa"}));
-  cmd->add_option("--from", from, "Sweep start (default: -0.3 rad or -0.5)");
-  cmd->add_option("--to", to, "Sweep end (default: 0.3 rad or 0.5)");
+  cmd->add_option("--from", from, "Sweep start (default: -0.3 rad or -0.5)")->check(kFinite);
+  cmd->add_option("--to", to, "Sweep end (default: 0.3 rad or 0.5)")->check(kFinite);
   cmd->add_option("--points", points, "Sweep points")->check(CLI::Range(2, 100000))->capture_default_str();
   cmd->callback([] {
     const TireProperties tp = loadTirFile(file);

@@ -28,7 +28,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return finish(app.exit(e));
+    // --help and --version exit 0; every command-line error is bad input: exit 2, as documented
+    // (CLI11's own codes, 105 to 109, are not part of Camber's contract).
+    return finish(app.exit(e) == 0 ? 0 : 2);
   } catch (const camber::InputError& e) {
     std::cerr << "camber: error: " << e.what() << '\n';
     return finish(2);

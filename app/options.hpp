@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "engine/core/errors.hpp"
 
 namespace camber::app {
@@ -40,5 +42,25 @@ inline std::map<std::string, double> parseSets(const std::vector<std::string>& s
   }
   return out;
 }
+
+// Validators for numeric options: NaN and infinities are never a value (CLI11's PositiveNumber
+// lets NaN through, since NaN <= 0 is false).
+inline CLI::Validator finiteValidator(const char* what, bool (*ok)(double)) {
+  return CLI::Validator(
+      [what, ok](std::string& text) -> std::string {
+        try {
+          size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used == text.size() && std::isfinite(v) && ok(v)) return "";
+        } catch (const std::exception&) {
+        }
+        return std::string("expected ") + what + ", found '" + escapeForMessage(text) + "'";
+      },
+      what);
+}
+inline const CLI::Validator kFinite = finiteValidator("a finite number", [](double) { return true; });
+inline const CLI::Validator kFinitePositive = finiteValidator("a finite positive number", [](double v) { return v > 0; });
+inline const CLI::Validator kFiniteNonNegative =
+    finiteValidator("a finite number >= 0", [](double v) { return v >= 0; });
 
 }  // namespace camber::app

@@ -24,6 +24,23 @@ find_package(Boost REQUIRED)
 # Warnings apply to Camber's own targets only (third-party headers are SYSTEM).
 set(CAMBER_WARNINGS -Wall -Wextra -Wpedantic)
 
+# Sanitizers: -DCAMBER_SANITIZE=ON builds everything (and the whole test suite) with
+# AddressSanitizer, UndefinedBehaviorSanitizer and float-cast-overflow; -DCAMBER_FUZZ=ON (clang)
+# adds the libFuzzer targets of tests/fuzz (tools/fuzz.sh configures, builds and runs them).
+option(CAMBER_SANITIZE "Build with ASan, UBSan and float-cast-overflow" OFF)
+option(CAMBER_FUZZ "Build the libFuzzer targets (clang; implies CAMBER_SANITIZE)" OFF)
+if(CAMBER_SANITIZE OR CAMBER_FUZZ)
+  add_compile_options(-fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=undefined,float-cast-overflow
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined,float-cast-overflow)
+endif()
+if(CAMBER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CAMBER_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(app)
 if(CAMBER_BUILD_GUI)
@@ -36,6 +53,9 @@ if(CAMBER_BUILD_TESTS)
 endif()
 if(CAMBER_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CAMBER_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # `cmake --install build --prefix PREFIX`: PREFIX/bin/camber (and camber-report) with the bundled

@@ -1,7 +1,8 @@
 file(GLOB CAMBER_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(camber ${CAMBER_APP_SOURCES})
 target_compile_options(camber PRIVATE ${CAMBER_WARNINGS})
-target_link_libraries(camber PRIVATE Camber::engine CLI11::CLI11)
+# Camber::offscreen: `camber render` and the frames of `camber run` (OSMesa, no display).
+target_link_libraries(camber PRIVATE Camber::engine Camber::offscreen CLI11::CLI11)
 # The batch report (Qt Charts rendered off-screen) when the Qt libraries are built.
 if(CAMBER_BUILD_GUI)
   target_link_libraries(camber PRIVATE Camber::report)

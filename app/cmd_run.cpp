@@ -223,6 +223,7 @@ std::string runBatch(const std::string& file, const std::string& out, int jobs, 
   if (!root) return "";
   results["jobs"] = mpi ? mpiSize() : nj;
   results["executor"] = mpi ? "mpi" : nj > 1 ? "processes" : "serial";
+  if (!no_report && p.frames.count > 0) results["frames"] = renderFrames(p, dir);  // outputs.frames (docs/rendering.md)
   writeFileAtomically(dir + "/results.json", [&](std::ostream& o) { o << results.dump(1) << '\n'; });
   const std::vector<std::string> tables = writeTables(dir, results);
   printSummary(results);

@@ -48,7 +48,7 @@ void registerSensitivity(CLI::App& app) {
   cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--params", params, "design (every parameter not marked \"design\": false), all, or a comma-separated list of names")->capture_default_str();
-  cmd->add_option("--out", out, "Output folder (created if missing)")->required();
+  cmd->add_option("--out", out, "Output folder: created, or replaced as a whole when it holds only an earlier sensitivity output (complete or unchanged)")->required();
   cmd->add_option("--rtol", rtol, "Relative tolerance (default: the maneuver's)")->check(kFinitePositive);
   cmd->add_option("--atol", atol, "Absolute tolerance (default: the maneuver's)")->check(kFinitePositive);
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");

@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   camber::app::registerFdStudy(app);
   camber::app::registerTire(app);
   camber::app::registerRun(app);
+  camber::app::registerGui(app);
+  camber::app::registerRender(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

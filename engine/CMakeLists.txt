@@ -2,6 +2,8 @@
 # Sources are picked up per layer folder (multibody, forces, model, integration, io, core, ...).
 file(GLOB_RECURSE CAMBER_ENGINE_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# render/offscreen/ links OSMesa: a library of its own (below), so that the engine links no GL.
+list(FILTER CAMBER_ENGINE_SOURCES EXCLUDE REGEX "/render/offscreen/")
 add_library(camber_engine STATIC ${CAMBER_ENGINE_SOURCES})
 add_library(Camber::engine ALIAS camber_engine)
 target_include_directories(camber_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
@@ -20,3 +22,14 @@ if(MPI_CXX_FOUND)
 else()
   message(STATUS "Camber: MPI not found, camber run uses worker processes only")
 endif()
+
+# camber_offscreen: the 3D scene (engine/render) rendered off screen with no display, through
+# Mesa's OSMesa (libosmesa6-dev, pkg-config osmesa), and PNG files (libpng-dev). `camber render`,
+# the frames of `camber run` and tests/test_render*.cpp use it.
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(PNG REQUIRED)
+file(GLOB CAMBER_OFFSCREEN_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/render/offscreen/*.cpp)
+add_library(camber_offscreen STATIC ${CAMBER_OFFSCREEN_SOURCES})
+add_library(Camber::offscreen ALIAS camber_offscreen)
+target_compile_options(camber_offscreen PRIVATE ${CAMBER_WARNINGS})
+target_link_libraries(camber_offscreen PUBLIC camber_engine PRIVATE PkgConfig::OSMESA PNG::PNG)

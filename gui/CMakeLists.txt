@@ -20,3 +20,9 @@ target_link_libraries(camber_report PUBLIC camber_charts)
 add_executable(camber-report report/render_report_main.cpp)
 target_compile_options(camber-report PRIVATE ${CAMBER_WARNINGS})
 target_link_libraries(camber-report PRIVATE camber_report CLI11::CLI11)
+
+# The desktop application: the 3D view (on the engine's scene and GL renderer), the result views,
+# then the application itself (camber-gui) on the engine's session façade.
+add_subdirectory(view3d)
+add_subdirectory(panels)
+add_subdirectory(app)

@@ -36,3 +36,9 @@ endforeach()
 # The command-line tests run the real executable.
 add_dependencies(test_cli camber)
 add_dependencies(test_batch camber)
+if(TARGET test_render)
+  add_dependencies(test_render camber)  # its CLI cases run `camber render`
+endif()
+if(TARGET test_bad_input)
+  add_dependencies(test_bad_input camber)
+endif()

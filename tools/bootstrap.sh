@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libadolc-dev libboost-dev
   libboost-system-dev libsundials-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6opengl6-dev libosmesa6-dev
-  libgl-dev xvfb xauth libopenmpi-dev openmpi-bin)
+  libgl-dev libpng-dev xvfb xauth libopenmpi-dev openmpi-bin)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -80,7 +80,10 @@ nlohmann::json JsonIn::parseFile(const std::string& path) {
   if (!in) throw InputError(path, "", "cannot open file");
   std::stringstream ss;
   ss << in.rdbuf();
-  const std::string text = ss.str();
+  return parseText(ss.str(), path);
+}
+
+nlohmann::json JsonIn::parseText(const std::string& text, const std::string& path) {
   try {
     return parseRefusingDuplicates(text);
   } catch (const DuplicateKey& d) {

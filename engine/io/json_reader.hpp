@@ -18,6 +18,8 @@ class JsonIn {
       : j_(&j), file_(std::move(file)), ptr_(std::move(ptr)) {}
   // Parse a file (InputError with the line and column when it is not valid JSON).
   static nlohmann::json parseFile(const std::string& path);
+  // The same for text in memory; `path` names it in messages.
+  static nlohmann::json parseText(const std::string& text, const std::string& path);
 
   const nlohmann::json& json() const { return *j_; }
   const std::string& file() const { return file_; }

@@ -68,6 +68,26 @@ QValueAxis* valueAxis(const std::string& title) {
   return axis;
 }
 
+double niceStep(double span, int intervals, int* decimals) {
+  if (!(span > 0) || !std::isfinite(span)) span = 1;
+  // 1, 2, 2.5 or 5 times a power of ten, for at most `intervals` intervals.
+  const double raw = span / std::max(1, intervals);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double mult = 10;
+  for (double m : {1.0, 2.0, 2.5, 5.0})
+    if (m * mag >= raw * (1 - 1e-9)) {
+      mult = m;
+      break;
+    }
+  const double step = mult * mag;
+  if (decimals) {  // enough for the step (2.5e-k needs one more than 1e-k, 2e-k or 5e-k)
+    int d = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
+    if (mult == 2.5 && mag < 10) ++d;
+    *decimals = d;
+  }
+  return step;
+}
+
 void setNiceRange(QValueAxis* axis, double lo, double hi, int intervals) {
   if (!std::isfinite(lo) || !std::isfinite(hi)) {
     lo = 0;
@@ -79,24 +99,13 @@ void setNiceRange(QValueAxis* axis, double lo, double hi, int intervals) {
     lo -= d;
     hi += d;
   }
-  // The step: 1, 2, 2.5 or 5 times a power of ten, for at most `intervals` intervals.
-  const double raw = (hi - lo) / std::max(1, intervals);
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double mult = 10;
-  for (double m : {1.0, 2.0, 2.5, 5.0})
-    if (m * mag >= raw * (1 - 1e-9)) {
-      mult = m;
-      break;
-    }
-  const double step = mult * mag;
+  int decimals = 0;
+  const double step = niceStep(hi - lo, intervals, &decimals);
   const double a = std::floor(lo / step + 1e-9) * step, b = std::ceil(hi / step - 1e-9) * step;
   axis->setRange(a, b);
   axis->setTickType(QValueAxis::TicksDynamic);
   axis->setTickAnchor(0.0);
   axis->setTickInterval(step);
-  // Decimals enough for the step (2.5e-k needs one more than 1e-k, 2e-k or 5e-k).
-  int decimals = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
-  if (mult == 2.5 && mag < 10) ++decimals;
   axis->setLabelFormat(QString("%.%1f").arg(decimals));
 }
 

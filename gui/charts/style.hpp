@@ -45,6 +45,9 @@ void styleAxis(QAbstractAxis* axis, const std::string& title);
 // at most `intervals` intervals, ticks at those multiples, labels with the decimals the step needs.
 // A degenerate span becomes +-0.5 or +-10 % around the value.
 void setNiceRange(QValueAxis* axis, double lo, double hi, int intervals = 8);
+// A tick step of 1, 2, 2.5 or 5 times a power of ten giving at most `intervals` intervals over
+// `span`, and the decimals its labels need.
+double niceStep(double span, int intervals, int* decimals = nullptr);
 // The same after widening [lo, hi] by `pad` of its span on each side.
 void setPaddedRange(QValueAxis* axis, double lo, double hi, double pad = 0.05, int intervals = 8);
 

@@ -58,6 +58,8 @@ figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
 figcaption { font-size: 0.92em; color: #444; margin-top: 0.3em; }
 code { font-size: 0.95em; }
 nav ul { columns: 2; }
+.frames { display: grid; grid-template-columns: repeat(auto-fill, minmax(320px, 1fr)); gap: 0.8em; }
+.frames figure { margin: 0; }
 )css";
 
 std::string e(const std::string& s) { return escapeHtml(s); }
@@ -384,6 +386,51 @@ std::string sensitivitySection(const Json& s, size_t top) {
   return h;
 }
 
+// The frames of the maneuvers ("frames" of docs/results-format.md, rendered by `camber run`
+// off screen): one grid of images per maneuver, with the time of each.
+std::string framesSection(const Json& results) {
+  const Json* frames = arrayMember(results, "frames");
+  if (!frames || frames->empty()) return "";
+  std::string h = "<h2 id=\"frames\">3D frames</h2>\n";
+  h += "<p class=\"meta\">Each maneuver at the initial design, frames evenly spaced over the run (figures/frame-*.png).</p>\n";
+  std::string current;
+  bool open = false;
+  std::vector<std::string> errors;
+  for (const Json& f : *frames) {
+    if (!f.is_object()) continue;
+    const std::string man = text(f, "maneuver", "maneuver");
+    if (member(f, "error")) {
+      errors.push_back(man + ": " + text(f, "error"));
+      continue;
+    }
+    if (!open || man != current) {
+      if (open) h += "</div>\n";
+      std::string about = text(f, "camera", "chase") + " camera";
+      if (boolean(f, "forces").value_or(false)) {
+        const auto scale = number(f, "arrow_newtons_per_metre");
+        about += ", tire forces as arrows" + (scale && *scale > 0 ? " (1 m = " + num(*scale / 1000.0) + " kN)" : std::string());
+      }
+      h += "<h3>" + e(man) + "</h3>\n<p class=\"meta\">" + e(about) + "</p>\n<div class=\"frames\">\n";
+      current = man;
+      open = true;
+    }
+    const std::string file = text(f, "file");
+    const auto t = number(f, "t");
+    const std::string caption = "t = " + (t ? num(*t) : std::string("?")) + " s";
+    const auto w = number(f, "width"), hh = number(f, "height");
+    h += "<figure><a href=\"" + e(file) + "\"><img src=\"" + e(file) + "\" alt=\"" + e(man + ", " + caption) + "\"" +
+         (w && hh ? " width=\"" + std::to_string(static_cast<long>(*w)) + "\" height=\"" + std::to_string(static_cast<long>(*hh)) + "\"" : std::string()) +
+         "></a><figcaption>" + e(caption) + "</figcaption></figure>\n";
+  }
+  if (open) h += "</div>\n";
+  if (!errors.empty()) {
+    h += "<p class=\"bad\">Frames not rendered:</p>\n<ul>\n";
+    for (const std::string& m : errors) h += "<li>" + e(m) + "</li>\n";
+    h += "</ul>\n";
+  }
+  return h;
+}
+
 }  // namespace
 
 std::string reportHtml(const Json& results, const std::vector<RenderedFigure>& figures,
@@ -411,6 +458,7 @@ std::string reportHtml(const Json& results, const std::vector<RenderedFigure>& f
     h += "<li><a href=\"#study-" + std::to_string(i) + "\">" + e(text((*studies)[i], "kind")) + ": " +
          e(text((*studies)[i], "name", "study " + std::to_string(i + 1))) + "</a></li>\n";
   if (arrayMember(results, "runs")) h += "<li><a href=\"#runs\">Time histories</a></li>\n";
+  if (const Json* fr = arrayMember(results, "frames"); fr && !fr->empty()) h += "<li><a href=\"#frames\">3D frames</a></li>\n";
   h += "</ul></nav>\n";
 
   // Design variables, objectives, constraints.
@@ -485,6 +533,7 @@ std::string reportHtml(const Json& results, const std::vector<RenderedFigure>& f
     const std::string runs = figuresOf(-1);
     h += runs.empty() ? "<p>No run could be drawn.</p>\n" : runs;
   }
+  h += framesSection(results);
   if (!skipped.empty()) {
     h += "<h2>Figures not drawn</h2>\n<ul>\n";
     for (const std::string& s : skipped) h += "<li>" + e(s) + "</li>\n";

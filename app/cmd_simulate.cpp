@@ -53,9 +53,12 @@ void registerSimulate(CLI::App& app) {
     std::printf("%s: %d DOF, t = 0 .. %g s, %ld steps, %ld evaluations, %ld repartitions, %.3f s wall\n",
                 m.name.c_str(), r.info.dof(), opt.t_end, r.stats.steps, r.rhs_evaluations, r.repartitions,
                 r.wall_seconds);
-    std::printf("max closure residual %.3g m, total energy %.6g J (max change %.3g J)\n", r.max_position_residual, e0, drift);
+    std::printf("max closure residual %.3g m, total energy %.6g J (max change %.3g J: conserved only without drivers, "
+                "dampers, tires, controllers and applied loads)\n",
+                r.max_position_residual, e0, drift);
     for (const std::string& ev : r.events) std::printf("event: %s\n", ev.c_str());
-    std::printf("wrote %s (%zu channels x %zu samples)\n", out.c_str(), r.channels.size(), r.channels[0].values.size());
+    std::printf("wrote %s (%zu channels x %zu samples%s)\n", out.c_str(), r.channels.size(), r.channels[0].values.size(),
+                out.size() > 4 && out.substr(out.size() - 4) == ".csv" ? "; units in the .units.json beside it" : "");
   });
 }
 

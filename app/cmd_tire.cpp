@@ -2,6 +2,9 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <cstdio>
+
 #include "app/options.hpp"
 #include "app/commands.hpp"
 #include "engine/core/errors.hpp"
@@ -18,8 +21,8 @@ void registerTire(CLI::App& app) {
   cmd->add_option("tir", file, "Tire property file (.tir, PAC2002)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--fz", fz, "Vertical load [N], > 0")->required()->check(kFinitePositive);
   cmd->add_option("--kappa", kappa, "Longitudinal slip [-]")->capture_default_str()->check(kFinite);
-  cmd->add_option("--alpha", alpha, "Slip angle [rad]")->capture_default_str()->check(kFinite);
-  cmd->add_option("--gamma", gamma, "Inclination (camber) angle [rad]")->capture_default_str()->check(kFinite);
+  cmd->add_option("--alpha", alpha, "Slip angle [rad] (radians, not degrees)")->capture_default_str()->check(kFinite);
+  cmd->add_option("--gamma", gamma, "Inclination (camber) angle [rad] (radians, not degrees)")->capture_default_str()->check(kFinite);
   cmd->add_option("--vx", vx, "Forward speed of the wheel centre [m/s]")->capture_default_str()->check(kFinite);
   cmd->add_option("--side", side, "Mounted side: file (the file's TYRESIDE), left or right")
       ->check(CLI::IsMember({"file", "left", "right"}))->capture_default_str();
@@ -29,6 +32,16 @@ void registerTire(CLI::App& app) {
   cmd->add_option("--points", points, "Sweep points")->check(CLI::Range(2, 100000))->capture_default_str();
   cmd->callback([] {
     const TireProperties tp = loadTirFile(file);
+    // Angles are radians: --alpha 5 means 286 degrees. Say so where a value looks like degrees.
+    auto warnAngle = [](const char* what, double v) {
+      if (std::abs(v) > 1.5707963267948966)
+        std::fprintf(stderr, "camber: warning: %s = %.6g rad is %.4g degrees (beyond +-90 degrees): angles are in radians\n",
+                     what, v, v * 57.29577951308232);
+    };
+    warnAngle("--alpha", alpha);
+    warnAngle("--gamma", gamma);
+    if (sweep == "alpha") warnAngle("--from", from), warnAngle("--to", to);
+    for (const std::string& w : tp.warnings) std::fprintf(stderr, "camber: warning: %s: %s\n", file.c_str(), w.c_str());
     std::optional<TireSide> s;
     if (side == "left") s = TireSide::Left;
     if (side == "right") s = TireSide::Right;
@@ -46,7 +59,7 @@ void registerTire(CLI::App& app) {
     for (int i = 0; i < points; ++i) {
       const double x = lo + (hi - lo) * i / (points - 1);
       const TireForces<double> f = a ? eval(kappa, x) : eval(x, alpha);
-      std::printf("%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", x, f.fx, f.fy, f.fz, f.mx, f.my, f.mz);
+      std::printf("%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", x, f.fx, f.fy, f.fz, f.mx, f.my, f.mz);  // full precision
     }
   });
 }

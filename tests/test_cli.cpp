@@ -41,6 +41,45 @@ TEST(Cli, SimulateWritesCsvWithDocumentedColumns) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 7);
 }
 
+// The CSV's units sidecar names every column of the header, in order, each with its unit.
+TEST(Cli, SimulateCsvHasAUnitsSidecar) {
+  for (const char* model : {"slider-crank.json", "a01-pendulum.json", "a04-bricard.json"}) {
+    const std::string out = ::testing::TempDir() + "/units-" + model + ".csv";
+    const CliRun r = run("simulate " + kModels + model + " --t-end 0.2 --dt-out 0.1 --out " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const std::string csv = readFile(out);
+    std::stringstream header(csv.substr(0, csv.find('\n')));
+    const nlohmann::json u = nlohmann::json::parse(readFile(out.substr(0, out.size() - 4) + ".units.json"));
+    EXPECT_EQ(u["format"], "camber-units/1");
+    size_t i = 0;
+    for (std::string col; std::getline(header, col, ','); ++i) {
+      ASSERT_LT(i, u["columns"].size()) << model;
+      EXPECT_EQ(u["columns"][i]["name"], col) << model;
+      EXPECT_FALSE(u["columns"][i]["unit"].get<std::string>().empty()) << col;
+    }
+    EXPECT_EQ(i, u["columns"].size()) << model;
+    EXPECT_EQ(u["columns"][0]["unit"], "s");
+  }
+}
+
+// Angles are radians: a slip angle that looks like degrees is warned about, and sweeps print
+// full precision.
+TEST(Cli, TireWarnsOnAnglesThatLookLikeDegrees) {
+  const std::string tir = std::string(CAMBER_SOURCE_DIR) + "/assets/tires/truck_315-80R22.5_pac2002.tir";
+  for (const char* a : {"5", "-2", "90"}) {
+    const CliRun r = run("tire " + tir + " --fz 30000 --alpha " + a);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("angles are in radians"), std::string::npos) << a << ": " << r.out;
+  }
+  const CliRun ok = run("tire " + tir + " --fz 30000 --alpha 0.05");
+  EXPECT_EQ(ok.out.find("warning"), std::string::npos) << ok.out;
+  const CliRun sweep = run("tire " + tir + " --fz 30000 --sweep alpha --points 3");
+  ASSERT_EQ(sweep.code, 0) << sweep.out;
+  const std::string row = sweep.out.substr(sweep.out.find('\n') + 1, sweep.out.find('\n', sweep.out.find('\n') + 1));
+  const std::string fy = row.substr(row.find(',', row.find(',') + 1) + 1);
+  EXPECT_GE(fy.substr(0, fy.find(',')).size(), 15u) << row;  // 17 significant digits, not 6
+}
+
 TEST(Cli, SimulateJsonAndParameterOverride) {
   const std::string out = ::testing::TempDir() + "/spring.json";
   const CliRun r = run("simulate " + kModels + "spring-mass.json --t-end 20 --dt-out 0.5 --set k=2000 --set c=100 --out " + out);

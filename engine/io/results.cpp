@@ -1,5 +1,6 @@
 #include "engine/io/results.hpp"
 
+#include <filesystem>
 #include <charconv>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -55,8 +56,15 @@ void writeResults(const std::string& path, const Model& m, const SimulationResul
     const std::string e(s);
     return path.size() >= e.size() && path.compare(path.size() - e.size(), e.size(), e) == 0;
   };
-  if (ends(".csv")) writeResultsCsv(path, r);
-  else if (ends(".json")) writeResultsJson(path, m, r);
+  if (ends(".csv")) {
+    writeResultsCsv(path, r);
+    // The units of the columns, for programs (the CSV header holds names only): X.units.json.
+    nlohmann::json u = {{"format", "camber-units/1"}, {"file", std::filesystem::path(path).filename().string()},
+                        {"columns", nlohmann::json::array()}};
+    for (const Channel& c : r.channels) u["columns"].push_back({{"name", c.name}, {"unit", c.unit}});
+    const std::string side = path.substr(0, path.size() - 4) + ".units.json";
+    writeFileAtomically(side, [&](std::ostream& os) { os << u.dump(1) << '\n'; });
+  } else if (ends(".json")) writeResultsJson(path, m, r);
   else throw InputError(path, "--out", "output file must end in .csv or .json");
 }
 

@@ -187,6 +187,14 @@ std::vector<Case> catalogue() {
       modelCase("unknown shape", [](Json& j) { j["bodies"][0]["shape"] = {{"type", "cone"}}; }, {"m.json", "/bodies/0/shape/type", "cone"}),
       modelCase("inertia of 5", [](Json& j) { j["bodies"][0]["inertia"] = {1, 1, 1, 0, 0}; }, {"m.json", "/bodies/0/inertia", "Ixx"}),
       modelCase("unknown parameter reference", [](Json& j) { j["bodies"][0]["com"][0] = "$Q"; }, {"m.json", "/bodies/0/com/0", "Q"}),
+      modelCase("too many bodies", [](Json& j) {
+                  const Json b = j["bodies"][0];
+                  for (int i = 0; i < 1000; ++i) {
+                    Json c = b;
+                    c["name"] = "bob" + std::to_string(i);
+                    j["bodies"].push_back(c);
+                  }
+                }, {"m.json", "/bodies", "at most 1000", "CAMBER_MAX_BODIES"}),
       modelCase("gravity of 2", [](Json& j) { j["gravity"] = {0, -9.81}; }, {"m.json", "/gravity"}),
       cliCase("coach negative stiffness", "check " + kCoach + " --set k_f=-1", 2, {"coach.json", "/forces/0/stiffness", "negative"}),
       cliCase("coach negative free length", "check " + kCoach + " --set l0_f=-0.1", 2, {"coach.json", "free_length", "positive"}),

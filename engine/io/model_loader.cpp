@@ -2,6 +2,7 @@
 
 #include "engine/io/atomic_file.hpp"
 
+#include <cstdlib>
 #include <Eigen/Eigenvalues>
 #include <filesystem>
 #include <functional>
@@ -219,6 +220,18 @@ class Builder {
 
   void bodies() {
     const JsonIn bs = root_["bodies"];
+    // Resources known up front: the workspace holds dense matrices of the coordinates (mass
+    // matrix, Jacobians), so memory grows with the square of the model's size. A documented
+    // limit, raised with CAMBER_MAX_BODIES, refuses what would exhaust memory instead of trying.
+    size_t limit = 1000;
+    if (const char* env = std::getenv("CAMBER_MAX_BODIES")) {
+      char* end = nullptr;
+      const unsigned long long v = std::strtoull(env, &end, 10);
+      if (end && *end == 0 && v > 0) limit = static_cast<size_t>(v);
+    }
+    if (bs.json().is_array() && bs.size() > limit)
+      bs.fail("the model has " + std::to_string(bs.size()) + " bodies; at most " + std::to_string(limit) +
+              " are accepted (memory grows with the square of the coordinates; set CAMBER_MAX_BODIES to raise the limit)");
     std::set<std::string> names;
     for (size_t i = 0; i < bs.size(); ++i) {
       const JsonIn b = bs.at(i);

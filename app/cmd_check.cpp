@@ -61,7 +61,9 @@ void registerCheck(CLI::App& app) {
     std::printf("degrees of freedom: %d\n", info.dof());
     std::string indep;
     for (int k : d.part.indep) indep += (indep.empty() ? "" : ", ") + m.coordName(k);
-    std::printf("independent coordinates at assembly: %s\n", indep.empty() ? "none" : indep.c_str());
+    std::printf("independent coordinates (the partition after assembly, chosen to keep the file's initial rates): %s\n",
+                indep.empty() ? "none" : indep.c_str());
+    for (const std::string& n : info.notes) std::fprintf(stderr, "camber: note: %s\n", n.c_str());
   });
 }
 

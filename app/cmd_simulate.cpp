@@ -46,6 +46,7 @@ void registerSimulate(CLI::App& app) {
     if (out.size() < 5 || (out.substr(out.size() - 4) != ".csv" && out.substr(out.size() - 5) != ".json"))
       throw InputError(out, "--out", "output file must end in .csv or .json");
     const SimulationResult r = simulate(m, opt);
+    for (const std::string& n : r.info.notes) std::fprintf(stderr, "camber: note: %s\n", n.c_str());
     writeResults(out, m, r);
     const Channel* E = r.find("energy.total");
     double e0 = E->values.front(), drift = 0;

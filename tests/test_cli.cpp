@@ -80,6 +80,22 @@ TEST(Cli, TireWarnsOnAnglesThatLookLikeDegrees) {
   EXPECT_GE(fy.substr(0, fy.find(',')).size(), 15u) << row;  // 17 significant digits, not 6
 }
 
+// Initial values that the assembly cannot keep are named on stderr, not dropped silently.
+TEST(Cli, CheckSaysWhichInitialValuesAssemblyChanged) {
+  nlohmann::json j = nlohmann::json::parse(readFile(kModels + "a02-four-bar-n2.json"));
+  for (auto& jt : j["joints"]) {
+    if (jt["name"] == "pin0") jt["initial"] = {0.3};
+    if (jt["name"] == "pin1") jt["initial"] = {0.5};
+  }
+  const std::string f = ::testing::TempDir() + "/fourbar-initial.json";
+  std::ofstream(f) << j.dump(1);
+  const CliRun r = run("check " + f);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("note: the initial value 0.3 of pin0.angle was changed to 0.5"), std::string::npos) << r.out;
+  const CliRun plain = run("check " + kModels + "a02-four-bar-n2.json");
+  EXPECT_EQ(plain.out.find("note:"), std::string::npos) << plain.out;
+}
+
 TEST(Cli, SimulateJsonAndParameterOverride) {
   const std::string out = ::testing::TempDir() + "/spring.json";
   const CliRun r = run("simulate " + kModels + "spring-mass.json --t-end 20 --dt-out 0.5 --set k=2000 --set c=100 --out " + out);

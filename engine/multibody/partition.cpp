@@ -140,6 +140,18 @@ PartitionInfo assemble(Data<double>& d, double t, const SolverOptions& o) {
     }
     solveVelocity(d);
   }
+  // Say which given initial values and rates the assembly did not keep.
+  for (const Joint& j : m.joints)
+    for (size_t i = 0; i < j.coords.size(); ++i) {
+      const int k = j.coords[i];
+      const double q0 = d.val(j.initial[i]), v0 = d.val(j.initial_rate[i]);
+      if (value_given[static_cast<size_t>(k)] && std::abs(d.z(k) - q0) > 1e-9 * (1 + std::abs(q0)))
+        info.notes.push_back("the initial value " + formatNumber(q0) + " of " + m.coordName(k) +
+                             " was changed to " + formatNumber(d.z(k)) + " to close the loops (it was a dependent coordinate of the position problem)");
+      if (rate_given[static_cast<size_t>(k)] && std::abs(d.zd(k) - v0) > 1e-9 * (1 + std::abs(v0)))
+        info.notes.push_back("the initial rate " + formatNumber(v0) + " of " + m.coordName(k) + " was changed to " +
+                             formatNumber(d.zd(k)) + " to satisfy the constraints (least squares over the given rates)");
+    }
   return info;
 }
 

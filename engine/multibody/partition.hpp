@@ -9,6 +9,9 @@ namespace camber {
 
 struct PartitionInfo {
   int coordinates = 0, driven = 0, constraint_rows = 0, rank = 0;
+  // Initial values and rates of the model file that assembly changed (a coordinate that became
+  // dependent takes the value that closes the loops), in plain words, for the user to see.
+  std::vector<std::string> notes;
   int dof() const { return coordinates - driven - rank; }
   int redundant() const { return constraint_rows - rank; }
 };

@@ -152,7 +152,7 @@ void registerSensitivity(CLI::App& app) {
     });
     printRanking(m.name + ", " + man.name + ": parameters by maximum absolute position sensitivity", rank);
     const IntegratorStats& st = r.simulation.stats;
-    std::printf("integrator: %ld steps (%ld error-test failures, %ld of them in the sensitivities), %ld Newton "
+    std::printf("integrator: %ld steps (error-test failures: %ld on the states, %ld on the sensitivities, counted apart), %ld Newton "
                 "iterations, %ld right-hand sides, %ld Jacobians (%s), %ld sensitivity right-hand sides (all %zu "
                 "directions each), %ld sensitivity corrector iterations\n",
                 st.steps, st.error_test_fails, st.sens_error_test_fails, st.newton_iters, st.rhs_evals, st.jac_evals,

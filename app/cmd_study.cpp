@@ -94,10 +94,16 @@ void printEquilibrium(const Model& m, const Maneuver& man, double max_hz) {
   const std::vector<LinearMode> modes = linearModes(d, o.solver, o.t_start);
   std::printf("   linearized modes up to %.0f Hz (natural frequency, damping ratio, body with most of the modal\n"
               "   kinetic energy and its share, its main motion in its own axes):\n", max_hz);
-  for (const LinearMode& md : modes)
-    if (md.frequency_hz <= max_hz)
-      std::printf("     %7.3f Hz  zeta %5.3f  %-12s %3.0f %%  %s\n", md.frequency_hz, md.damping_ratio, md.body.c_str(),
+  for (const LinearMode& md : modes) {
+    if (md.frequency_hz > max_hz) continue;
+    if (md.frequency_hz < 1e-3) {  // a free motion (e.g. lateral drift of a rolling vehicle), not a vibration
+      std::printf("     rigid-body motion (no stiffness, zero frequency)  %-12s %3.0f %%  %s\n", md.body.c_str(),
                   100.0 * md.body_share, md.motion.c_str());
+      continue;
+    }
+    std::printf("     %7.3f Hz  zeta %5.3f  %-12s %3.0f %%  %s\n", md.frequency_hz, md.damping_ratio, md.body.c_str(),
+                100.0 * md.body_share, md.motion.c_str());
+  }
 }
 
 void coachStudy(const std::string& model_file, const std::string& maneuver_dir, bool sensitivities) {

@@ -13,7 +13,18 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(model maneuver tir project)
 
-command -v clang++ > /dev/null || { echo "fuzz.sh: clang++ is needed (apt-get install clang libclang-rt-14-dev)"; exit 2; }
+# clang and its libFuzzer runtime, installed like tools/bootstrap.sh installs the rest.
+missing=()
+for p in clang libclang-rt-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "fuzz.sh: installing ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMBER_FUZZ=ON \
   -DCAMBER_BUILD_GUI=OFF -DCAMBER_BUILD_TESTS=OFF -DCAMBER_BUILD_BENCH=OFF > build-fuzz-configure.log 2>&1 \
   || { cat build-fuzz-configure.log; exit 2; }
@@ -33,7 +44,11 @@ for t in "${targets[@]}"; do
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
     build-fuzz/tests/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
       -print_final_stats=1 -artifact_prefix="$findings"/ "$corpus" 2>&1 | tee build-fuzz/fuzz-"$t".log | \
-      grep -E "^#[0-9]+ +DONE|stat::number_of_executed_units|ERROR|SUMMARY" || true
+      grep -E "^Done [0-9]+ runs|stat::number_of_executed_units|ERROR|SUMMARY" || true
+  if ! grep -qE "^Done [0-9]+ runs" build-fuzz/fuzz-"$t".log; then
+    echo "fuzz.sh: $t did not complete its run (see build-fuzz/fuzz-$t.log)"
+    status=1
+  fi
   if ls "$findings"/* > /dev/null 2>&1; then
     echo "fuzz.sh: $t FOUND: $(ls "$findings")"
     status=1

@@ -209,6 +209,12 @@ std::vector<Case> catalogue() {
       maneuverCase("steer t0 after the end", kSteer, [](Json& j) { j["steering"]["t0"] = 9.0; }, {"man.json", "/steering/t0"}),
       maneuverCase("maneuver unknown key", kSteer, [](Json& j) { j["wind"] = 3; }, {"man.json", "wind"}),
       maneuverCase("maneuver rtol text", kSteer, [](Json& j) { j["integrator"]["rtol"] = "fine"; }, {"man.json", "/integrator/rtol"}),
+      {"speed 1e308: numerical failure", [](const fs::path& d) {
+         Json j = readJson(kSteer);
+         j["speed"] = 1e308;
+         writeJson(d / "man.json", j);
+         return "simulate " + kCoach + " --maneuver " + (d / "man.json").string() + " --out " + (d / "out.csv").string();
+       }, 3, {"numerical failure", "t = 0 s", "not finite"}},
       // --- .tir files ----------------------------------------------------------------------------
       tirCase("tir truncated 40 %", [](const std::string& t) { return cutLines(t, 0.4); }, {"t.tir", "missing"}),
       tirCase("tir truncated 70 %", [](const std::string& t) { return cutLines(t, 0.7); }, {"t.tir", "missing"}),

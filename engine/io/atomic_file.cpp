@@ -126,6 +126,14 @@ mode_t fileMode() {
   return mode;
 }
 
+// A mkstemp/mkdtemp template ".~<leaf><suffix>.XXXXXX" in `dir`, as the writable buffer they need.
+std::vector<char> tempTemplate(const std::string& dir, const std::string& leaf, const char* suffix) {
+  const std::string t = (fs::path(dir) / (".~" + leaf + suffix + ".XXXXXX")).string();
+  std::vector<char> name(t.begin(), t.end());
+  name.push_back('\0');
+  return name;
+}
+
 std::string parentOf(const fs::path& target) {
   const fs::path p = target.parent_path();
   return p.empty() ? std::string(".") : p.string();
@@ -143,9 +151,7 @@ bool isSafeFileComponent(const std::string& name) {
 void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   (void)fileMode();  // read the umask once, before any thread could race on it
   const fs::path target(path);
-  std::string templ = (fs::path(parentOf(target)) / (".~" + target.filename().string() + ".XXXXXX")).string();
-  std::vector<char> name(templ.begin(), templ.end());
-  name.push_back('\0');
+  std::vector<char> name = tempTemplate(parentOf(target), target.filename().string(), "");
   const int fd = ::mkostemp(name.data(), O_CLOEXEC);
   if (fd < 0) throw InputError(path, "", std::string("cannot create a temporary file beside the output: ") + std::strerror(errno));
   const std::string tmp(name.data());
@@ -177,9 +183,7 @@ void writeDirectoryAtomically(const std::string& dir, const std::function<void(c
   const std::string parent = parentOf(target.filename().empty() ? target.parent_path() : target);
   std::error_code ec;
   fs::create_directories(parent, ec);
-  std::string templ = (fs::path(parent) / (".~" + leaf.string() + ".XXXXXX")).string();
-  std::vector<char> name(templ.begin(), templ.end());
-  name.push_back('\0');
+  std::vector<char> name = tempTemplate(parent, leaf.string(), "");
   if (!::mkdtemp(name.data()))
     throw InputError(dir, "", std::string("cannot create a temporary folder beside the output: ") + std::strerror(errno));
   const std::string tmp(name.data());
@@ -202,9 +206,7 @@ void writeDirectoryAtomically(const std::string& dir, const std::function<void(c
       throw InputError(dir, "", "exists and is not a folder: nothing was written");
     }
     // Swap: the old folder aside, the new one in, then the old one removed.
-    std::string old_templ = (fs::path(parent) / (".~" + leaf.string() + ".old.XXXXXX")).string();
-    std::vector<char> old_name(old_templ.begin(), old_templ.end());
-    old_name.push_back('\0');
+    std::vector<char> old_name = tempTemplate(parent, leaf.string(), ".old");
     if (!::mkdtemp(old_name.data())) {
       cleanup();
       throw InputError(dir, "", std::string("cannot move the previous results aside: ") + std::strerror(errno));

@@ -186,12 +186,18 @@ std::map<std::string, double> numbersOf(const Json& doc, const char* a, const ch
   return out;
 }
 
+// The parameter values the project sets: "set" and "design"/"fixed" (the loader's overrides).
+std::map<std::string, double> overridesOf(const Json& doc) {
+  std::map<std::string, double> sets = numbersOf(doc, "set");
+  for (const auto& [n, v] : numbersOf(doc, "design", "fixed")) sets[n] = v;
+  return sets;
+}
+
 }  // namespace
 
 std::vector<ParameterRow> ProjectDocument::parameters() const {
   const Model m = loadModel(modelFileOf(doc_, file_));
-  std::map<std::string, double> sets = numbersOf(doc_, "set");
-  for (const auto& [n, v] : numbersOf(doc_, "design", "fixed")) sets[n] = v;
+  std::map<std::string, double> sets = overridesOf(doc_);
   double lo_f = 0.5, hi_f = 1.5;
   std::set<std::string> design;
   std::map<std::string, std::pair<double, double>> bounds;
@@ -242,8 +248,7 @@ void ProjectDocument::setValue(const std::string& name, double value) {
   if (!std::isfinite(value)) throw InputError(file_, where, "expected a finite number for \"" + name + "\"");
   const Model m = loadModel(mf);
   if (m.findParameter(name) < 0) throw InputError(file_, where, "unknown parameter \"" + name + "\" (not in " + mf + ")");
-  std::map<std::string, double> sets = numbersOf(doc_, "set");
-  for (const auto& [n, v] : numbersOf(doc_, "design", "fixed")) sets[n] = v;
+  std::map<std::string, double> sets = overridesOf(doc_);
   sets[name] = value;
   try {
     (void)loadModel(mf, sets);  // the loader's checks on the edited model

@@ -56,7 +56,15 @@ void registerGui(CLI::App& app) {
                        "in the build tree's gui/app/ and in PATH); build it with the Qt libraries "
                        "(-DCAMBER_BUILD_GUI=ON, target camber-gui)");
     std::vector<std::string> args = {gui};
-    for (const std::string& a : cmd->remaining()) args.push_back(a);
+    for (const std::string& a : cmd->remaining()) {
+      // The project (the argument that is not an option) must exist: bad input, said here with the
+      // file's name, before the application starts (and before it could fail for want of a display).
+      std::error_code ec;
+      if (!a.empty() && a[0] != '-' && !std::filesystem::is_regular_file(a, ec))
+        throw InputError(a, "", std::filesystem::exists(a, ec) ? "not a project file (a folder?)"
+                                                               : "no such project file");
+      args.push_back(a);
+    }
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);

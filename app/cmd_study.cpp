@@ -174,7 +174,15 @@ void benchmarkStudy(const std::string& dir) {
       opt.integrator.rtol = r.value("rtol", opt.integrator.rtol);
       opt.integrator.atol = r.value("atol", opt.integrator.atol);
     }
-    const SimulationResult res = simulate(m, opt);
+    SimulationResult res;
+    try {
+      res = simulate(m, opt);
+    } catch (const NumericalError& e) {
+      // Name the mechanism: the table stops at the run that failed.
+      const std::string what = e.what();
+      const size_t colon = what.find(": ");
+      throw NumericalError(e.time(), f.string() + ": " + (colon == std::string::npos ? what : what.substr(colon + 2)));
+    }
     const auto& E = res.find("energy.total")->values;
     double drift = 0;
     for (double e : E) drift = std::max(drift, std::abs(e - E.front()));

@@ -1,9 +1,8 @@
 // camber tire FILE.tir --fz N [--kappa K] [--alpha RAD] [--gamma RAD] [--vx M/S] [--sweep alpha|kappa]
-#include <cstdio>
-#include <nlohmann/json.hpp>
-
 #include <cmath>
 #include <cstdio>
+
+#include <nlohmann/json.hpp>
 
 #include "app/options.hpp"
 #include "app/commands.hpp"
@@ -45,7 +44,21 @@ void registerTire(CLI::App& app) {
     std::optional<TireSide> s;
     if (side == "left") s = TireSide::Left;
     if (side == "right") s = TireSide::Right;
-    auto eval = [&](double k, double a) { return pac2002Forces<double>(tp, fz, k, a, gamma, vx, 1.0, s); };
+    // Finite inputs far outside the tire's range (e.g. --vx 1e308) can overflow the formulas: refuse
+    // them by name rather than print null (JSON) or nan (CSV).
+    auto eval = [&](double k, double a) {
+      const TireForces<double> f = pac2002Forces<double>(tp, fz, k, a, gamma, vx, 1.0, s);
+      const std::pair<const char*, double> out[] = {{"Fx", f.fx}, {"Fy", f.fy}, {"Fz", f.fz},
+                                                    {"Mx", f.mx}, {"My", f.my}, {"Mz", f.mz}};
+      for (const auto& [name, v] : out)
+        if (!std::isfinite(v)) {
+          char at[200];
+          std::snprintf(at, sizeof at, "--fz %.6g --kappa %.6g --alpha %.6g --gamma %.6g --vx %.6g", fz, k, a, gamma, vx);
+          throw InputError(file, at, std::string("inputs outside the range the Magic Formula can be evaluated in: ") +
+                                         name + " is not finite there (SI units: N, rad, m/s)");
+        }
+      return f;
+    };
     if (sweep.empty()) {
       const TireForces<double> f = eval(kappa, alpha);
       nlohmann::json j = {{"inputs", {{"fz_N", fz}, {"kappa", kappa}, {"alpha_rad", alpha}, {"gamma_rad", gamma}, {"vx_m_s", vx}}},

@@ -26,6 +26,8 @@ void registerTire(CLI::App& app);
 void registerRun(CLI::App& app);
 void registerGui(CLI::App& app);  // cmd_gui.cpp: starts camber-gui
 void registerRender(CLI::App& app);  // cmd_render.cpp: the 3D scene off screen to PNG
+// All of the above, with one subcommand required (cmd_all.cpp).
+void registerAll(CLI::App& app);
 
 // camber run's work (cmd_run.cpp): loads the project, runs it into `out` (default beside the
 // project), writes results.json, the CSV tables and the report; returns the index.html path.

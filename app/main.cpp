@@ -52,18 +52,7 @@ int finish(int code) {
 int main(int argc, char** argv) {
   camber::mpiInitIfLaunched(&argc, &argv);  // only under mpirun (camber run on a cluster)
   CLI::App app{"Camber: dynamic response optimization of multibody vehicle models (SI units)"};
-  app.require_subcommand(1);
-  camber::app::registerCheck(app);
-  camber::app::registerSimulate(app);
-  camber::app::registerStudy(app);
-  camber::app::registerEquilibrium(app);
-  camber::app::registerSensitivity(app);
-  camber::app::registerEvaluate(app);
-  camber::app::registerFdStudy(app);
-  camber::app::registerTire(app);
-  camber::app::registerRun(app);
-  camber::app::registerGui(app);
-  camber::app::registerRender(app);
+  camber::app::registerAll(app);
   // Output line by line, also into a pipe (a long command is never silent mid-line).
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   // Commands whose simulations report progress on a terminal (the others print their own).
@@ -78,7 +67,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     // --help and --version exit 0; every command-line error is bad input: exit 2, as documented
     // (CLI11's own codes, 105 to 109, are not part of Camber's contract).
-    return finish(app.exit(e) == 0 ? 0 : 2);
+    if (e.get_exit_code() == 0) return finish(app.exit(e));  // --help, --version
+    std::cerr << "camber: error: " << e.what() << "\nRun with --help for more information.\n";
+    return finish(2);
   } catch (const camber::InputError& e) {
     std::cerr << "camber: error: " << e.what() << '\n';
     return finish(2);

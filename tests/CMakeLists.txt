@@ -41,4 +41,18 @@ if(TARGET test_render)
 endif()
 if(TARGET test_bad_input)
   add_dependencies(test_bad_input camber)
+  add_dependencies(test_exit_codes camber)
+endif()
+
+# The figures the docs quote from Camber's runs (docs/coach.md, docs/benchmarks.md) are generated
+# by tools/doc_figures.py; this test fails when the program's output no longer matches them
+# (regenerate with `python3 tools/doc_figures.py` from the repository root).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME docs_figures_current
+           COMMAND ${Python3_EXECUTABLE} tools/doc_figures.py --check --camber $<TARGET_FILE:camber>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(docs_figures_current PROPERTIES TIMEOUT 300)
+else()
+  message(WARNING "python3 not found: the test docs_figures_current is not defined (tools/bootstrap.sh installs python3)")
 endif()

@@ -27,6 +27,14 @@ inline CliRun run(const std::string& args) {
   return r;
 }
 
+// The bundled inputs the command-line tests start from.
+inline const std::string kSrc = CAMBER_SOURCE_DIR;
+inline const std::string kPendulum = kSrc + "/models/benchmarks/a01-pendulum.json";
+inline const std::string kCoach = kSrc + "/models/coach/coach.json";
+inline const std::string kSteer = kSrc + "/models/maneuvers/step-steer.json";
+inline const std::string kBumps = kSrc + "/models/maneuvers/speed-bumps.json";
+inline const std::string kTir = kSrc + "/assets/tires/truck_315-80R22.5_pac2002.tir";
+
 inline std::string readFile(const std::string& path) {
   std::ifstream f(path);
   std::stringstream s;

@@ -19,12 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-const std::string kSrc = CAMBER_SOURCE_DIR;
-const std::string kPendulum = kSrc + "/models/benchmarks/a01-pendulum.json";
-const std::string kCoach = kSrc + "/models/coach/coach.json";
-const std::string kSteer = kSrc + "/models/maneuvers/step-steer.json";
-const std::string kBumps = kSrc + "/models/maneuvers/speed-bumps.json";
-const std::string kTir = kSrc + "/assets/tires/truck_315-80R22.5_pac2002.tir";
+using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kBumps, test::kTir;
 
 Json readJson(const std::string& p) { return Json::parse(std::ifstream(p)); }
 

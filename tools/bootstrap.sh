@@ -7,19 +7,10 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libeigen3-dev libadolc-dev libboost-dev
   libboost-system-dev libsundials-dev libnlopt-cxx-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libbenchmark-dev qt6-base-dev qt6-charts-dev qt6-svg-dev libqt6opengl6-dev libosmesa6-dev
-  libgl-dev libpng-dev xvfb xauth libopenmpi-dev openmpi-bin)
+  libgl-dev libpng-dev xvfb xauth libopenmpi-dev openmpi-bin python3)
 
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "camber bootstrap: installing ${missing[*]}"
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+. tools/apt_missing.sh
+apt_install_missing "${packages[@]}"
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > build-configure.log 2>&1 || { cat build-configure.log; exit 1; }
 cmake --build build -j"$(nproc)"

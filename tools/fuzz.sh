@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fuzzes Camber's input readers with libFuzzer (clang from Debian), AddressSanitizer,
 # UndefinedBehaviorSanitizer and -fsanitize=float-cast-overflow.
-#   bash tools/fuzz.sh [SECONDS] [TARGET...]      (default: 60 s each; model maneuver tir project)
+#   bash tools/fuzz.sh [SECONDS] [TARGET...]      (default: 60 s each; model maneuver tir project cli)
 # Builds into build-fuzz/, seeds each corpus from the bundled models, maneuvers, projects and
 # .tir files, runs each target for SECONDS and keeps what it finds in build-fuzz/findings/TARGET/
 # (crash-*, leak-*, timeout-*: reproduce with build-fuzz/tests/fuzz/fuzz_TARGET FILE).
@@ -11,20 +11,11 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(model maneuver tir project)
+[ ${#targets[@]} -gt 0 ] || targets=(model maneuver tir project cli)
 
 # clang and its libFuzzer runtime, installed like tools/bootstrap.sh installs the rest.
-missing=()
-for p in clang libclang-rt-14-dev; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -gt 0 ]; then
-  echo "fuzz.sh: installing ${missing[*]}"
-  SUDO=""
-  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
-fi
+. tools/apt_missing.sh
+apt_install_missing clang libclang-rt-14-dev
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMBER_FUZZ=ON \
   -DCAMBER_BUILD_GUI=OFF -DCAMBER_BUILD_TESTS=OFF -DCAMBER_BUILD_BENCH=OFF > build-fuzz-configure.log 2>&1 \
   || { cat build-fuzz-configure.log; exit 2; }
@@ -39,6 +30,11 @@ for t in "${targets[@]}"; do
     maneuver) cp models/maneuvers/*.json "$corpus"/ ;;
     tir) cp assets/tires/*.tir "$corpus"/ ;;
     project) cp models/projects/*.json "$corpus"/ ;;
+    cli) # one seed per line of tests/fuzz/cli-seeds.txt, its arguments one per line
+      n=0
+      while IFS= read -r line; do
+        n=$((n + 1)); tr ' ' '\n' <<< "$line" > "$corpus/seed-$n.txt"
+      done < tests/fuzz/cli-seeds.txt ;;
   esac
   echo "fuzz.sh: $t for $seconds s"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \

@@ -5,3 +5,10 @@ foreach(target model maneuver tir project)
   target_link_libraries(fuzz_${target} PRIVATE Camber::engine)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+
+# The command line: every subcommand's options and validators, as main() registers them
+# (fuzz_cli.cpp; the commands' work is not run).
+file(GLOB CAMBER_FUZZ_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/app/cmd_*.cpp ${PROJECT_SOURCE_DIR}/app/report_hook.cpp)
+add_executable(fuzz_cli fuzz_cli.cpp ${CAMBER_FUZZ_APP_SOURCES})
+target_link_libraries(fuzz_cli PRIVATE Camber::engine Camber::offscreen CLI11::CLI11)
+target_link_options(fuzz_cli PRIVATE -fsanitize=fuzzer)

@@ -51,9 +51,12 @@ void registerSimulate(CLI::App& app) {
     const Channel* E = r.find("energy.total");
     double e0 = E->values.front(), drift = 0;
     for (double e : E->values) drift = std::max(drift, std::abs(e - e0));
-    std::printf("%s: %d DOF, t = 0 .. %g s, %ld steps, %ld evaluations, %ld repartitions, %.3f s wall\n",
-                m.name.c_str(), r.info.dof(), opt.t_end, r.stats.steps, r.rhs_evaluations, r.repartitions,
-                r.wall_seconds);
+    std::printf("%s: %d DOF, t = 0 .. %g s, %ld steps, %ld evaluations, %.3f s wall\n", m.name.c_str(), r.info.dof(),
+                opt.t_end, r.stats.steps, r.rhs_evaluations, r.wall_seconds);
+    if (!m.rows.empty())
+      std::printf("coordinate partition: %ld repartitions; %ld singular-position passes (augmented Lagrangian "
+                  "formulation for %.3g s of the run)\n",
+                  r.repartitions, r.singular_passes, r.singular_seconds);
     std::printf("max closure residual %.3g m, total energy %.6g J (max change %.3g J: conserved only without drivers, "
                 "dampers, tires, controllers and applied loads)\n",
                 r.max_position_residual, e0, drift);

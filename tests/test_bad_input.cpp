@@ -171,6 +171,13 @@ std::vector<Case> catalogue() {
       modelCase("top level array", [](Json& j) { j = Json::array(); }, {"m.json", "object"}),
       modelCase("negative mass", [](Json& j) { j["bodies"][0]["mass"] = -1; }, {"m.json", "/bodies/0/mass", "positive"}),
       modelCase("unknown body key", [](Json& j) { j["bodies"][0]["colour"] = "red"; }, {"m.json", "/bodies/0", "colour"}),
+      // Found by the fuzzer: the walk to ground met a parent (listed later) that no joint holds.
+      modelCase("parent body without a joint", [](Json& j) {
+        Json hanger = j["bodies"][0];
+        hanger["name"] = "hanger";
+        j["bodies"].push_back(hanger);
+        j["joints"][0]["parent"] = "hanger";
+      }, {"m.json", "/bodies/1", "hanger", "not connected"}),
       modelCase("unknown joint child", [](Json& j) { j["joints"][0]["child"] = "nobody"; }, {"m.json", "/joints/0/child", "nobody"}),
       modelCase("unknown joint type", [](Json& j) { j["joints"][0]["type"] = "hinge"; }, {"m.json", "/joints/0/type", "hinge"}),
       modelCase("parameter name escapes", [](Json& j) { j["parameters"]["x/../../escaped"] = {{"value", 1.0}}; },

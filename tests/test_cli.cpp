@@ -131,11 +131,11 @@ TEST(Cli, UnknownParameterAndBadOutputName) {
 }
 
 TEST(Cli, NumericalFailureReportsTime) {
-  // Tolerances finer than the singular A02 configuration can be evaluated: the integrator
-  // step collapses and the failure names the time and the cause.
+  // Tolerances finer than double precision can meet: the integrator gives up, and the failure
+  // names the time and the cause.
   const std::string out = ::testing::TempDir() + "/never.csv";
   std::remove(out.c_str());
-  const CliRun r = run("simulate " + kModels + "a02-four-bar-n2.json --t-end 10 --dt-out 0.1 --rtol 1e-12 --atol 1e-14 --out " + out);
+  const CliRun r = run("simulate " + kModels + "a01-pendulum.json --t-end 10 --dt-out 0.1 --rtol 1e-30 --atol 1e-30 --out " + out);
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("at t = "), std::string::npos) << r.out;
   EXPECT_FALSE(std::ifstream(out).good()) << "no partial output may be written";

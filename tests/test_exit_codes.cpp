@@ -20,7 +20,6 @@ namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
 using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kBumps, test::kTir;
-const std::string kFourBar = kSrc + "/models/benchmarks/a02-four-bar-n2.json";
 
 Json readJson(const std::string& p) { return Json::parse(std::ifstream(p)); }
 void writeJson(const fs::path& p, const Json& j) { std::ofstream(p) << j.dump(1); }
@@ -45,13 +44,12 @@ class ExitCodes : public ::testing::Test {
     fast["speed"] = 1e308;
     writeJson(dir_ / "fast.json", fast);
     // Benchmark folders for `study`: one mechanism that runs, one whose tolerances are finer than
-    // its equations can be evaluated at the singular position (the step size collapses).
+    // double precision can meet (the integrator gives up).
     fs::copy_file(kSrc + "/models/benchmarks/spring-mass.json", dir_ / "bench-ok/spring-mass.json");
-    Json tight = readJson(kFourBar);
-    tight["run"]["rtol"] = 1e-13;
-    tight["run"]["atol"] = 1e-15;
-    tight["run"]["t_end"] = 1.0;
-    writeJson(dir_ / "bench-fail/four-bar-tight.json", tight);
+    Json tight = readJson(kPendulum);
+    tight["run"]["rtol"] = 1e-30;
+    tight["run"]["atol"] = 1e-30;
+    writeJson(dir_ / "bench-fail/pendulum-tight.json", tight);
     const Json project = {{"format", "camber-project/1"},
                           {"model", kCoach},
                           {"maneuvers", {{{"file", kSteer}}}},
@@ -74,12 +72,12 @@ std::vector<Row> rows() {
       {"check", "check DIR/none.json", 2, {"none.json"}, ""},
       {"simulate", "simulate " + kPendulum + " --t-end 1 --dt-out 0.1 --out DIR/sim.csv", 0, {"steps"}, "sim.csv"},
       {"simulate", "simulate " + kPendulum + " --t-end 1 --dt-out 0 --out DIR/sim2.csv", 2, {"--dt-out", "positive"}, ""},
-      {"simulate", "simulate " + kFourBar + " --t-end 1 --dt-out 0.01 --rtol 1e-13 --atol 1e-15 --out DIR/sim3.csv", 3,
-       {"numerical failure at t = 0.71", "step size collapsed"}, ""},
+      {"simulate", "simulate " + kPendulum + " --t-end 1 --dt-out 0.01 --rtol 1e-30 --atol 1e-30 --out DIR/sim3.csv", 3,
+       {"numerical failure at t = ", "too much accuracy"}, ""},
       {"study", "study --coach '' --project '' --benchmarks DIR/bench-ok", 0, {"spring-mass"}, ""},
       {"study", "study --coach DIR/none.json --project '' --benchmarks ''", 2, {"none.json"}, ""},
       {"study", "study --coach '' --project '' --benchmarks DIR/bench-fail", 3,
-       {"numerical failure at t = 0.71", "four-bar-tight.json", "step size collapsed"}, ""},
+       {"numerical failure at t = ", "pendulum-tight.json", "too much accuracy"}, ""},
       {"equilibrium", "equilibrium " + coachSteer, 0, {"axle at x", "Hz"}, ""},
       {"equilibrium", "equilibrium " + kCoach, 2, {"--maneuver"}, ""},
       {"equilibrium", "equilibrium " + coachFast, 3, {"numerical failure at t = 0 s", "not finite"}, ""},

@@ -5,7 +5,8 @@
 # Builds into build-fuzz/, seeds each corpus from the bundled models, maneuvers, projects and
 # .tir files, runs each target for SECONDS and keeps what it finds in build-fuzz/findings/TARGET/
 # (crash-*, leak-*, timeout-*: reproduce with build-fuzz/tests/fuzz/fuzz_TARGET FILE).
-# Exit status 1 when any target found something.
+# Exit status 1 when any target found something. FUZZ_TIMEOUT (default 10 s) is the time one input may take
+# (raise it for long runs on a loaded machine, where a starved process can exceed it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-60}
@@ -38,7 +39,7 @@ for t in "${targets[@]}"; do
   esac
   echo "fuzz.sh: $t for $seconds s"
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    build-fuzz/tests/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+    build-fuzz/tests/fuzz/fuzz_"$t" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-10}" -rss_limit_mb=2048 -max_len=65536 \
       -print_final_stats=1 -artifact_prefix="$findings"/ "$corpus" 2>&1 | tee build-fuzz/fuzz-"$t".log | \
       grep -E "^Done [0-9]+ runs|stat::number_of_executed_units|ERROR|SUMMARY" || true
   if ! grep -qE "^Done [0-9]+ runs" build-fuzz/fuzz-"$t".log; then

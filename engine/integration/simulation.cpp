@@ -11,6 +11,7 @@
 
 #include "engine/core/errors.hpp"
 #include "engine/forces/force_elements.hpp"
+#include "engine/integration/augmented_lagrangian.hpp"
 #include "engine/integration/equilibrium.hpp"
 #include "engine/integration/vehicle_channels.hpp"
 
@@ -161,6 +162,21 @@ void noteContactChanges(const Model& m, const Data<double>& d, std::vector<char>
 
 SimulationResult simulate(const Model& m, const SimulationOptions& opt) { return simulate(m, opt, nullptr); }
 
+namespace {
+// Counters of one integrator run added to a total (CVODES restarts its counters at a re-initialisation).
+void addStats(IntegratorStats& a, const IntegratorStats& b) {
+  a.steps += b.steps;
+  a.rhs_evals += b.rhs_evals;
+  a.jac_evals += b.jac_evals;
+  a.newton_iters += b.newton_iters;
+  a.newton_fails += b.newton_fails;
+  a.error_test_fails += b.error_test_fails;
+  a.sens_rhs_evals += b.sens_rhs_evals;
+  a.sens_newton_iters += b.sens_newton_iters;
+  a.sens_error_test_fails += b.sens_error_test_fails;
+}
+}  // namespace
+
 SimulationResult simulate(const Model& m, const SimulationOptions& opt, SimulationHooks* hooks) {
   if (!(opt.t_end > opt.t_start)) throw InputError("", "--t-end", "end time must be after the start time");
   if (!(opt.dt_out > 0)) throw InputError("", "--dt-out", "output interval must be positive [s]");
@@ -189,82 +205,176 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
   std::vector<char> contact(m.forces.size(), 1);
   noteContactChanges(m, d, contact, res.events);
   double ref_rcond = d.part.rcond;
+  // The partition quality at assembly: the scale of "near a singular position" below.
+  const double rc0 = std::max(d.part.rcond, 1e-300);
 
   std::vector<double> y, yout(static_cast<size_t>(ode.size()));
   ode.stateVector(y);
-  CvodesIntegrator cv(ode, opt.integrator);
-  cv.init(opt.t_start, y.data(), opt.t_end);
+  auto cv = std::make_unique<CvodesIntegrator>(ode, opt.integrator);
+  cv->init(opt.t_start, y.data(), opt.t_end);
   if (hooks) {
-    hooks->started(cv, d, ode);
-    hooks->output(opt.t_start, cv, d, ode);
+    hooks->started(*cv, d, ode);
+    hooks->output(opt.t_start, *cv, d, ode);
   }
+  // While the mechanism passes a singular position (no partition has a regular dependent block):
+  // the augmented Lagrangian formulation in all coordinates and its own integrator.
+  std::unique_ptr<AugmentedLagrangianOde> al;
+  std::unique_ptr<CvodesIntegrator> cv_al;
+  IntegratorStats done;  // of the integrators (or integrator runs before a re-initialisation) finished
+  auto finish = [&](const CvodesIntegrator& c) { addStats(done, c.stats()); };
+  double singular_entered = 0;
+  long al_evaluations = 0;
   long out_index = 1;
   const long n_out = static_cast<long>(std::floor((opt.t_end - opt.t_start) / opt.dt_out + 1e-9));
   auto out_time = [&](long i) { return std::min(opt.t_end, opt.t_start + static_cast<double>(i) * opt.dt_out); };
-  bool end_out = false;
+  auto evaluateOutput = [&](double to) {
+    if (al) {
+      std::vector<double> ya(static_cast<size_t>(al->size()));
+      cv_al->interpolate(to, ya.data());
+      al->evaluateProjected(to, ya.data());  // the sample on the constraints
+    } else {
+      cv->interpolate(to, yout.data());
+      ode.evaluate(to, yout.data());
+    }
+  };
+  // A conservative mechanism (no force elements, drivers or controllers) keeps its energy; a jump
+  // of it between two samples far beyond what the tolerance allows means the motion left its
+  // assembly branch (at a singular position) or the integration broke down: a numerical failure,
+  // never a result.
+  const bool conservative = m.forces.empty() && m.drivers.empty() && d.xc.size() == 0;
+  double energy_scale = 0;
+  auto checkEnergy = [&]() {
+    if (!conservative) return;
+    const Channel* E = res.find("energy.total");
+    const Channel* T = res.find("energy.kinetic");
+    const size_t n = E->values.size();
+    energy_scale = std::max({energy_scale, std::abs(E->values.back()), T->values.back()});
+    if (n < 2) return;
+    const double jump = std::abs(E->values[n - 1] - E->values[n - 2]);
+    const double band = std::max(opt.energy_jump_factor * opt.integrator.rtol, opt.energy_jump_floor) * energy_scale;
+    if (jump > band)
+      throw NumericalError(res.channels[0].values.back(),
+                           "the total energy of this conservative mechanism (no force elements, drivers or controllers) "
+                           "jumped by " + formatNumber(jump) + " J since the previous sample, more than " +
+                           "max(" + formatNumber(opt.energy_jump_factor) + " x rtol, " + formatNumber(opt.energy_jump_floor) + ") x " +
+                           formatNumber(energy_scale) + " J = " +
+                           formatNumber(band) + " J: the motion is not to be trusted (it may have left its assembly "
+                           "branch at a singular position); a finer --rtol or a --max-step may pass");
+  };
+  // The partitioned formulation re-started at t on partition np (positions and rates re-solved).
+  auto restartOn = [&](const Partition& np, double t) {
+    d.part = np;
+    solvePosition(d, t, opt.solver);
+    solveVelocity(d);
+    ode.accept();
+    ode.stateVector(y);
+    finish(*cv);
+    cv->reinit(t, y.data());
+  };
+  double q_prev = -1;
   int collapsed = 0;
-  while (out_index <= n_out || !end_out) {
+  while (true) {
     pollCancel();  // a front end's Cancel (engine/core/run_control.hpp): a step is milliseconds
-    const double t = cv.step();
+    CvodesIntegrator& active = al ? *cv_al : *cv;
+    const double t = active.step();
     if (progressWanted())
       reportProgress((t - opt.t_start) / (opt.t_end - opt.t_start),
                      "t = " + formatNumber(std::min(t, opt.t_end)) + " s of " + formatNumber(opt.t_end) + " s");
     // Guard against a collapsed step size (CVODES keeps stepping in place near a configuration
     // where the equations are singular to working precision).
-    const double h = cv.stats().last_step;
+    const double h = active.stats().last_step;
     collapsed = h < 1e-12 * std::max(1.0, std::abs(t)) ? collapsed + 1 : 0;
     if (collapsed > 200)
       throw NumericalError(t, "integrator step size collapsed to " + formatNumber(h) +
                                   " s; the reciprocal condition number of the dependent constraint block is " +
-                                  formatNumber(partitionQuality(d)) +
+                                  formatNumber(al ? 0.0 : partitionQuality(d)) +
                                   " (a singular configuration of the mechanism, or tolerances finer than "
                                   "its equations can be evaluated there: loosen --rtol)");
     // Outputs inside the step just taken, by dense interpolation.
     while (out_index <= n_out && out_time(out_index) <= t + 1e-12) {
-      cv.interpolate(out_time(out_index), yout.data());
-      ode.evaluate(out_time(out_index), yout.data());
+      evaluateOutput(out_time(out_index));
       rec.record(d, res.channels);
+      checkEnergy();
       noteContactChanges(m, d, contact, res.events);
-      if (hooks) hooks->output(out_time(out_index), cv, d, ode);
+      if (hooks) hooks->output(out_time(out_index), *cv, d, ode);
       ++out_index;
     }
     if (t >= opt.t_end - 1e-12) {
       // A final output at t_end when dt_out does not divide the interval.
       if (std::abs(res.channels[0].values.back() - opt.t_end) > 1e-9) {
-        cv.interpolate(opt.t_end, yout.data());
-        ode.evaluate(opt.t_end, yout.data());
+        evaluateOutput(opt.t_end);
         rec.record(d, res.channels);
-        if (hooks) hooks->output(opt.t_end, cv, d, ode);
+        checkEnergy();
+        if (hooks) hooks->output(opt.t_end, *cv, d, ode);
       }
-      end_out = true;
       break;
     }
+    if (al) {
+      // Passing a singular position: back to the partitioned (Maggi) formulation as soon as a
+      // partition is well away from singular again.
+      std::vector<double> ya(static_cast<size_t>(al->size()));
+      cv_al->interpolate(t, ya.data());
+      al->evaluateProjected(t, ya.data());
+      const int rank = static_cast<int>(d.part.rows.size());
+      const Partition np = choosePartition(m, d.phi_z, rank);
+      if (np.rcond >= opt.singular_exit_ratio * rc0) {
+        restartOn(np, t);
+        finish(*cv_al);
+        al_evaluations += al->evaluations();
+        cv_al.reset();
+        al.reset();
+        ref_rcond = np.rcond;
+        q_prev = -1;
+        res.singular_seconds += t - singular_entered;
+      }
+      continue;
+    }
     // Accept the step: predictor base for the dependent coordinates, partition health check.
-    cv.interpolate(t, yout.data());
+    cv->interpolate(t, yout.data());
     ode.kinematics(t, yout.data());
     ode.accept();
     if (!d.part.rows.empty()) {
       const double q = partitionQuality(d);
-      if (q < opt.repartition_ratio * ref_rcond) {
+      // The quality one step ahead, extrapolated linearly: a step must not jump over a singular
+      // position on the partitioned formulation. (Sensitivity runs keep to re-partitions: their
+      // equations are those of the partitioned formulation.)
+      const double q_next = q_prev >= 0 ? q + (q - q_prev) : q;
+      q_prev = q;
+      const bool singular_ahead = !hooks && std::min(q, q_next) < opt.singular_enter_ratio * rc0;
+      if (q < opt.repartition_ratio * ref_rcond || singular_ahead) {
         Partition np = choosePartition(m, d.phi_z, static_cast<int>(d.part.rows.size()));
-        if (np.rcond > 2.0 * q && (np.dep != d.part.dep || np.rows != d.part.rows)) {
-          if (hooks) hooks->aboutToRepartition(t, cv, d, ode);
-          d.part = np;
-          solvePosition(d, t, opt.solver);
-          solveVelocity(d);
-          ode.accept();
-          ode.stateVector(y);
-          cv.reinit(t, y.data());
-          if (hooks) hooks->repartitioned(t, cv, d, ode);
+        const bool regular = hooks || np.rcond >= opt.singular_enter_ratio * rc0;
+        if (np.rcond > 2.0 * q && regular && (np.dep != d.part.dep || np.rows != d.part.rows)) {
+          if (hooks) hooks->aboutToRepartition(t, *cv, d, ode);
+          restartOn(np, t);
+          if (hooks) hooks->repartitioned(t, *cv, d, ode);
           ++res.repartitions;
+          ref_rcond = np.rcond;
+          q_prev = -1;
+        } else if (singular_ahead) {
+          // No partition is regular here: a singular position of the mechanism is ahead.
+          al = std::make_unique<AugmentedLagrangianOde>(d);
+          std::vector<double> ya;
+          al->stateVector(ya);
+          cv_al = std::make_unique<CvodesIntegrator>(*al, opt.integrator);
+          cv_al->init(t, ya.data(), opt.t_end);
+          ++res.singular_passes;
+          singular_entered = t;
+        } else {
+          ref_rcond = np.rcond;
         }
-        ref_rcond = np.rcond;
       }
     }
   }
+  if (al) res.singular_seconds += opt.t_end - singular_entered;
+  finish(*cv);
+  if (cv_al) finish(*cv_al);
   for (double r : res.find("residual.position")->values) res.max_position_residual = std::max(res.max_position_residual, r);
-  res.stats = cv.stats();
-  res.rhs_evaluations = ode.evaluations();
+  res.stats = done;
+  res.stats.reinits = cv->stats().reinits;
+  res.stats.last_step = cv->stats().last_step;
+  res.stats.exact_jacobian = cv->stats().exact_jacobian;
+  res.rhs_evaluations = ode.evaluations() + (al ? al->evaluations() : 0) + al_evaluations;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }

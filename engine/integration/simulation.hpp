@@ -44,6 +44,19 @@ struct SimulationOptions {
   IntegratorOptions integrator;
   SolverOptions solver;
   double repartition_ratio = 0.1;  // re-choose when rcond(Φ_d) falls below this × its value at choice
+  // Singular positions (docs/formulation.md): when no partition keeps rcond(Φ_d) above
+  // singular_enter_ratio × its value at assembly (now or, extrapolated, at the next step), the run
+  // continues on the augmented Lagrangian formulation in all coordinates, and returns to a
+  // partition once one has rcond ≥ singular_exit_ratio × that value.
+  double singular_enter_ratio = 0.2;
+  double singular_exit_ratio = 0.4;
+  // A conservative mechanism whose energy jumps between two output samples by more than
+  // max(energy_jump_factor × rtol, energy_jump_floor) × its energy scale (the largest |E| and
+  // kinetic energy so far) stops with a numerical failure: a change of assembly branch at a
+  // singular position, or a breakdown of the integration. (The floor: each pass of a singular
+  // position still adds an error that the tolerance does not control, docs/formulation.md.)
+  double energy_jump_factor = 100.0;
+  double energy_jump_floor = 1e-3;
   bool start_in_equilibrium = false;  // vehicles: start from steady straight running
   double equilibrium_speed = 0.0;     // [m/s]
   double max_samples = 1e7;           // output samples per channel a run may record (memory bound)
@@ -60,6 +73,8 @@ struct SimulationResult {
   PartitionInfo info;
   IntegratorStats stats;
   long repartitions = 0;
+  long singular_passes = 0;      // times the run took the augmented Lagrangian formulation
+  double singular_seconds = 0;   // [s] of simulated time on it
   long rhs_evaluations = 0;
   double wall_seconds = 0.0;
   double max_position_residual = 0.0;

@@ -352,7 +352,11 @@ class Builder {
         if (!seen.insert(cur).second)
           throw InputError(m_.file, "/joints",
                            "body \"" + m_.bodies[b].name + "\" is not connected to ground (its joints form a closed chain of parents)");
-        cur = m_.joints[static_cast<size_t>(tree_joint[static_cast<size_t>(cur)])].parent;
+        const int tj = tree_joint[static_cast<size_t>(cur)];
+        if (tj < 0)  // a parent on the way to ground that no joint holds (found by the fuzzer)
+          throw InputError(m_.file, "/bodies/" + std::to_string(cur),
+                           "body \"" + m_.bodies[static_cast<size_t>(cur)].name + "\" is not connected: no joint has it as child");
+        cur = m_.joints[static_cast<size_t>(tj)].parent;
       }
     }
     // Pass 2: nodes in depth-first order from ground (parents before children).

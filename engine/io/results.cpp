@@ -43,6 +43,8 @@ void writeResultsJson(const std::string& path, const Model& m, const SimulationR
                   {"steps", r.stats.steps},
                   {"rhs_evaluations", r.rhs_evaluations},
                   {"repartitions", r.repartitions},
+                  {"singular_passes", r.singular_passes},
+                  {"singular_seconds", r.singular_seconds},
                   {"max_position_residual", r.max_position_residual},
                   {"wall_seconds", r.wall_seconds}};
   nlohmann::json ch = nlohmann::json::array();

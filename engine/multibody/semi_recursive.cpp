@@ -16,6 +16,9 @@ namespace camber {
   template void solveVelocity<S>(Data<S>&);                                                \
   template void biasAccelerations<S>(Data<S>&);                                            \
   template void solveDynamics<S>(Data<S>&);                                                \
+  template void treeDynamics<S>(Data<S>&);                                                 \
+  template void bodyVelocities<S>(Data<S>&);                                               \
+  template void setDriven<S>(Data<S>&, double);                                            \
   template void accelerationsFrom<S>(Data<S>&, const VecX<S>&);                            \
   template VecX<S> maggiResidual<S>(Data<S>&);                                              \
   template void evaluateMotion<S>(Data<S>&, double, const S*, const S*, const SolverOptions&); \

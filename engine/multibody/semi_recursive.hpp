@@ -48,10 +48,17 @@ template <class S> void solvePosition(Data<S>& d, double t, const SolverOptions&
 template <class S> VecX<double> constraintRoundingScales(const Data<S>& d);
 // Velocity stage: driven and dependent rates from the independent ones; body velocities.
 template <class S> void solveVelocity(Data<S>& d);
+// Its last part: body velocities Z from all rates d.zd (no constraint used).
+template <class S> void bodyVelocities(Data<S>& d);
+// Driven coordinates, their rates and accelerations at t from their functions.
+template <class S> void setDriven(Data<S>& d, double t);
 // Bias accelerations (z̈ = 0) of the nodes and Φ̈ at z̈ = 0.
 template <class S> void biasAccelerations(Data<S>& d);
 // Dynamics stage: Maggi's equations for z̈_i, then all z̈. Needs d.F and d.Qjoint.
 template <class S> void solveDynamics(Data<S>& d);
+// Its first part: the tree mass matrix d.Mz and forces d.Qz (velocity terms included) in all
+// coordinates, M z̈ = Q for an open tree (no constraints, no partition used).
+template <class S> void treeDynamics(Data<S>& d);
 
 // All accelerations from given independent ones: d.zdd_i = zdd_i, driven z̈ from their
 // functions (already in d.zdd), dependent from the acceleration constraints

@@ -394,7 +394,6 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
 // ---------------------------------------------------------------------------------------------
 template <class S>
 void solveVelocity(Data<S>& d) {
-  const Model& m = *d.model;
   const auto& rows = d.part.rows;
   const auto& dep = d.part.dep;
   const Eigen::Index nr = static_cast<Eigen::Index>(rows.size());
@@ -410,6 +409,12 @@ void solveVelocity(Data<S>& d) {
     const VecX<S> zdd = depSolve(d, rhs);
     for (Eigen::Index j = 0; j < nr; ++j) d.zd(dep[static_cast<size_t>(j)]) = zdd(j);
   }
+  bodyVelocities(d);
+}
+
+template <class S>
+void bodyVelocities(Data<S>& d) {
+  const Model& m = *d.model;
   // First velocity transformation, base to tip: Z_k = Z_parent + b_k ż_k.
   for (size_t k = 0; k < m.nodes.size(); ++k) {
     const int pa = m.nodes[k].parent;
@@ -523,7 +528,7 @@ Vec6<S> velocityTerms(const Data<S>& d, size_t i) {
 }
 
 template <class S>
-void solveDynamics(Data<S>& d) {
+void treeDynamics(Data<S>& d) {
   const Model& m = *d.model;
   const size_t n = m.nodes.size();
   // Composite inertia and effective force per node, tip to base. A body's effective force is
@@ -557,6 +562,13 @@ void solveDynamics(Data<S>& d) {
     }
     d.Qz(static_cast<Eigen::Index>(j)) = d.b[j].dot(d.Fbar[j]) + d.Qjoint(static_cast<Eigen::Index>(j));
   }
+}
+
+template <class S>
+void solveDynamics(Data<S>& d) {
+  treeDynamics(d);
+  const Model& m = *d.model;
+  const size_t n = m.nodes.size();
   // Second velocity transformation z' = R z'_i + k, built as Rᵀ: unit columns for the
   // independent coordinates, the dependent ones from Φ_d R_d = -Φ_i, k from the constraint bias
   // and the driven accelerations.

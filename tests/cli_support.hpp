@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 #include <sys/wait.h>
 
 namespace camber::test {
@@ -34,6 +36,9 @@ inline const std::string kCoach = kSrc + "/models/coach/coach.json";
 inline const std::string kSteer = kSrc + "/models/maneuvers/step-steer.json";
 inline const std::string kBumps = kSrc + "/models/maneuvers/speed-bumps.json";
 inline const std::string kTir = kSrc + "/assets/tires/truck_315-80R22.5_pac2002.tir";
+
+inline nlohmann::json readJson(const std::string& p) { return nlohmann::json::parse(std::ifstream(p)); }
+inline void writeJson(const std::string& p, const nlohmann::json& j) { std::ofstream(p) << j.dump(1); }
 
 inline std::string readFile(const std::string& path) {
   std::ifstream f(path);

@@ -19,9 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kBumps, test::kTir;
+using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kBumps, test::kTir, test::readJson, test::writeJson;
 
-Json readJson(const std::string& p) { return Json::parse(std::ifstream(p)); }
 
 struct Case {
   std::string name;
@@ -32,7 +31,6 @@ struct Case {
 };
 
 void writeText(const fs::path& p, const std::string& s) { std::ofstream(p, std::ios::binary) << s; }
-void writeJson(const fs::path& p, const Json& j) { writeText(p, j.dump(1)); }
 
 // A case on a modified pendulum model (`edit` changes its document), checked by `camber check`.
 Case modelCase(const std::string& name, std::function<void(Json&)> edit, std::vector<std::string> expect) {

@@ -19,10 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kBumps, test::kTir;
+using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kBumps, test::kTir, test::readJson, test::writeJson;
 
-Json readJson(const std::string& p) { return Json::parse(std::ifstream(p)); }
-void writeJson(const fs::path& p, const Json& j) { std::ofstream(p) << j.dump(1); }
 
 struct Row {
   std::string command;  // the subcommand (for the coverage check)

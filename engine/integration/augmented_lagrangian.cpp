@@ -93,6 +93,11 @@ void AugmentedLagrangianOde::evaluate(double t, const double* y) {
 }
 
 void AugmentedLagrangianOde::evaluateProjected(double t, const double* y) {
+  project(t, y);
+  evaluateLoaded(t);
+}
+
+void AugmentedLagrangianOde::project(double t, const double* y) {
   load(t, y);
   const Eigen::Index nf = static_cast<Eigen::Index>(free_.size());
   if (!d_.model->rows.empty()) {
@@ -113,8 +118,9 @@ void AugmentedLagrangianOde::evaluateProjected(double t, const double* y) {
     factorize();
     const Eigen::VectorXd dzd = constrainedSolve(Eigen::VectorXd::Zero(nf), d_.phi_z * d_.zd);
     for (Eigen::Index i = 0; i < nf; ++i) d_.zd(free_[static_cast<size_t>(i)]) += dzd(i);
+    positionKinematics(d_);
+    evaluateConstraints(d_, true);
   }
-  evaluateLoaded(t);
 }
 
 void AugmentedLagrangianOde::rhs(double t, const double* y, double* ydot) {

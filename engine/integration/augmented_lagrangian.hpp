@@ -40,6 +40,9 @@ class AugmentedLagrangianOde : public OdeSystem {
   // corrections in the mass metric, then rates): the consistent state an output sample records.
   // The integrator's state is not changed.
   void evaluateProjected(double t, const double* y);
+  // Only the projection: positions, rates and Φ_z of the projected state in d (no forces or
+  // accelerations), e.g. to choose a partition there.
+  void project(double t, const double* y);
   // The state vector of the configuration in d (after a Maggi evaluation: on the constraints).
   void stateVector(std::vector<double>& y) const;
   long evaluations() const { return evals_; }

@@ -314,7 +314,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
       // partition is well away from singular again.
       std::vector<double> ya(static_cast<size_t>(al->size()));
       cv_al->interpolate(t, ya.data());
-      al->evaluateProjected(t, ya.data());
+      al->project(t, ya.data());  // the partition is chosen on the projected configuration
       const int rank = static_cast<int>(d.part.rows.size());
       const Partition np = choosePartition(m, d.phi_z, rank);
       if (np.rcond >= opt.singular_exit_ratio * rc0) {

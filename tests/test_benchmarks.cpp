@@ -2,7 +2,9 @@
 // each run is checked against a reference solution or an invariant of the physics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "engine/core/errors.hpp"
 #include "test_support.hpp"
@@ -128,10 +130,11 @@ double fourBarCrank(int N, double T) {
 
 // Issue 12: at every tolerance and step limit, the run either follows the exact motion (the
 // crank angle at the end, the energy) with an error that falls with the tolerance, or stops
-// with a NumericalError; it never returns a wrong motion. The bounds are what the singular-
-// position passes (augmented Lagrangian formulation, docs/formulation.md) achieve today: the
-// error at the end is within 1e6 x the tolerance, the energy within 1e4 x tolerance x E0 (each
-// pass still adds an error the tolerance does not control; the target is about 100 x).
+// with a NumericalError; it never returns a wrong motion. What bounds the error: CVODES on the
+// exact 1-DOF equation itself (docs/benchmarks.md, "Error against tolerance": A02 N = 40 reduced
+// to I θ̈ = A sin θ) ends up to 1.6e4 x the tolerance off after 20 s (the pendulum's phase error
+// grows with every turn); the multibody runs, singular-position passes included, measure within
+// 6e4 x. The bounds: 2e5 x the tolerance for the crank, 1e4 x tolerance x E0 for the energy.
 void sweepFourBar(const std::string& stem, int N, double T, const std::vector<double>& tols,
                   const std::vector<double>& max_steps) {
   const Model m = loadModel(benchmarkModel(stem));
@@ -147,7 +150,7 @@ void sweepFourBar(const std::string& stem, int N, double T, const std::vector<do
         const SimulationResult r = simulate(m, o);
         const double err = std::abs(channel(r, "q.pin0.angle").back() - exact);
         const auto& E = channel(r, "energy.total");
-        EXPECT_LT(err, 1e6 * tol) << stem << " rtol = atol = " << tol << ", max step " << max_step;
+        EXPECT_LT(err, 2e5 * tol) << stem << " rtol = atol = " << tol << ", max step " << max_step;
         EXPECT_LT(maxDeviation(E), 1e4 * tol * std::abs(E.front())) << stem << " rtol = atol = " << tol;
         EXPECT_GE(r.singular_passes, 10) << "the horizontal positions are passed on the augmented Lagrangian path";
         EXPECT_LT(r.max_position_residual, 1e-9);
@@ -165,12 +168,90 @@ void sweepFourBar(const std::string& stem, int N, double T, const std::vector<do
 }
 
 TEST(A02FourBar, N2AtEveryToleranceRightMotionOrClearFailure) {
-  sweepFourBar("a02-four-bar-n2", 2, 10.0, {1e-5, 1e-6, 1e-7, 1e-8, 1.5e-8, 5e-9, 1e-9, 5e-10, 1e-10}, {0.0, 0.002});
+  sweepFourBar("a02-four-bar-n2", 2, 10.0, {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1.5e-8, 5e-9, 1e-9, 5e-10, 1e-10}, {0.0, 0.002});
 }
 TEST(A02FourBar, N40AtEveryToleranceRightMotionOrClearFailure) {
   // (81 coordinates and 200 constraint rows: a few settings, the range from loose to fine.)
-  sweepFourBar("a02-four-bar-n40", 40, 20.0, {1e-6, 1e-8, 1e-10}, {0.0});
+  sweepFourBar("a02-four-bar-n40", 40, 20.0, {1e-4, 1e-6, 1e-8, 1e-10}, {0.0});
   sweepFourBar("a02-four-bar-n40", 40, 20.0, {1e-7}, {0.002});
+}
+
+std::map<std::string, double> endCoordinates(const SimulationResult& r) {
+  std::map<std::string, double> out;
+  for (const Channel& c : r.channels)
+    if (c.name.rfind("q.", 0) == 0) out[c.name] = c.values.back();
+  return out;
+}
+
+// Error against tolerance on the mechanisms without singular positions, at every rtol = atol
+// from 1e-4 to 1e-10 and with and without a step limit: every run ends within 1e5 x the
+// tolerance of the reference in every coordinate (the amplification measured on the reduced
+// A02 equation above is 1.6e4), conserves energy within 1e4 x tolerance x its scale, and four
+// decades of tolerance (1e-6 to 1e-10) buy at least two decades of error. No run may fail.
+void sweepAgainstReference(const std::string& stem, double T, const std::map<std::string, double>& reference) {
+  const Model m = loadModel(benchmarkModel(stem));
+  for (double max_step : {0.0, 0.002}) {
+    double err6 = -1, err10 = -1;
+    for (double tol : {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10}) {
+      SimulationOptions o = runOptions(T, 0.01, tol, tol);
+      o.integrator.max_step = max_step;
+      const SimulationResult r = simulate(m, o);
+      const auto end = endCoordinates(r);
+      ASSERT_EQ(end.size(), reference.size());
+      double err = 0;
+      for (const auto& [name, value] : reference) err = std::max(err, std::abs(end.at(name) - value));
+      const auto& K = channel(r, "energy.kinetic");
+      const double scale = std::max(std::abs(channel(r, "energy.total").front()), *std::max_element(K.begin(), K.end()));
+      EXPECT_LT(err, 1e5 * tol) << stem << " rtol = atol = " << tol << ", max step " << max_step;
+      EXPECT_LT(maxDeviation(channel(r, "energy.total")), 1e4 * tol * scale) << stem << " rtol = atol = " << tol;
+      if (tol == 1e-6) err6 = err;
+      if (tol == 1e-10) err10 = err;
+    }
+    // (With --max-step the loose tolerances are far more accurate than asked: the step limit,
+    // not the tolerance, sets their error.)
+    if (max_step == 0) {
+      EXPECT_LT(err10, 1e-2 * err6) << stem << ": the error does not fall with the tolerance";
+    }
+  }
+}
+
+TEST(A01Pendulum, ErrorFallsWithTheToleranceAgainstExactMotion) {
+  // Point mass on a 1 m rod from the horizontal at rest: θ̈ = -g cos θ, by RK4 at h = 2.5e-5 s.
+  double th = 0, w = 0;
+  const int n = 400000;
+  const double h = 10.0 / n;
+  auto f = [](double a) { return -9.81 * std::cos(a); };
+  for (int k = 0; k < n; ++k) {
+    const double k1t = w, k1w = f(th), k2t = w + 0.5 * h * k1w, k2w = f(th + 0.5 * h * k1t);
+    const double k3t = w + 0.5 * h * k2w, k3w = f(th + 0.5 * h * k2t), k4t = w + h * k3w, k4w = f(th + h * k3t);
+    th += h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
+    w += h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
+  }
+  sweepAgainstReference("a01-pendulum", 10.0, {{"q.pivot.angle", th}});
+}
+
+TEST(SliderCrank, ErrorFallsWithTheTolerance) {
+  const Model m = loadModel(benchmarkModel("slider-crank"));
+  sweepAgainstReference("slider-crank", 10.0, endCoordinates(simulate(m, runOptions(10.0, 0.01, 1e-13, 1e-13))));
+}
+
+// The flywheel turns 15 times in 10 s (96 rad): a relative tolerance on |angle| would allow
+// 1e-8 rad per step at rtol 1e-10, and the error stopped falling at 1.6e-6 rad (1.6e4 x). With the
+// angle's magnitude capped at 1 rad in the error weights (docs/formulation.md, "What a tolerance
+// means") the fine tolerances keep paying off.
+TEST(SliderCrank, AngleErrorWeightsDoNotLoosenWithTheTurns) {
+  const Model m = loadModel(benchmarkModel("slider-crank"));
+  const auto ref = endCoordinates(simulate(m, runOptions(10.0, 0.01, 1e-13, 1e-13)));
+  for (double tol : {1e-10, 1e-11}) {
+    const auto end = endCoordinates(simulate(m, runOptions(10.0, 0.01, tol, tol)));
+    EXPECT_GT(ref.at("q.crank.angle"), 90.0);
+    EXPECT_LT(std::abs(end.at("q.crank.angle") - ref.at("q.crank.angle")), 2e3 * tol) << "rtol = atol = " << tol;
+  }
+}
+
+TEST(A04Bricard, ErrorFallsWithTheTolerance) {
+  const Model m = loadModel(benchmarkModel("a04-bricard"));
+  sweepAgainstReference("a04-bricard", 10.0, endCoordinates(simulate(m, runOptions(10.0, 0.01, 1e-12, 1e-12))));
 }
 
 TEST(A04Bricard, OneDegreeOfFreedomAndMoves) {

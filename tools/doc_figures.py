@@ -16,6 +16,7 @@ figure fails the suite until the docs are regenerated. Only deterministic figure
 import argparse
 import csv
 import json
+import math
 import os
 import re
 import subprocess
@@ -213,9 +214,97 @@ def benchmarks_table(camber, _tmp):
     return "\n".join(rows)
 
 
+# Error against tolerance: every benchmark at rtol = atol from 1e-4 to 1e-10, the error at t_end
+# against an exact reference (a 1-DOF equation of motion integrated by RK4 at a step where its own
+# error is below 1e-12) or, where there is none, a run at rtol = atol = 1e-12.
+TOLERANCES = [1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10]
+
+
+def rk4(f, y, t_end, n=200000):
+    h = t_end / n
+    for _ in range(n):
+        k1 = f(y)
+        k2 = f([a + 0.5 * h * b for a, b in zip(y, k1)])
+        k3 = f([a + 0.5 * h * b for a, b in zip(y, k2)])
+        k4 = f([a + h * b for a, b in zip(y, k3)])
+        y = [a + h / 6 * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(y, k1, k2, k3, k4)]
+    return y
+
+
+def a02_ode(n):
+    """IFToMM A02 on its parallelogram branch moves as one pendulum: θ̈ = (A/I) sin θ (θ the crank
+    angle from upright, unit rods of 1 kg: A = g((N+1)/2 + N), I = (N+1)/3 + N)."""
+    k = G * ((n + 1) * 0.5 + n) / ((n + 1) / 3.0 + n)
+    return lambda y: [y[1], k * math.sin(y[0])]
+
+
+def a01_ode(y):
+    return [y[1], -G * math.cos(y[0])]  # point mass on a 1 m rod, angle from the horizontal
+
+
+EXACT = {  # model: (channel, ODE, initial [angle, rate])
+    "a01-pendulum": ("q.pivot.angle", a01_ode, [0.0, 0.0]),
+    "a02-four-bar-n2": ("q.pin0.angle", a02_ode(2), [0.0, -1.0]),
+    "a02-four-bar-n40": ("q.pin0.angle", a02_ode(40), [0.0, -1.0]),
+}
+TOL_CASES = [("a01-pendulum", 10.0), ("a02-four-bar-n2", 10.0), ("a02-four-bar-n40", 20.0),
+             ("a04-bricard", 10.0), ("slider-crank", 10.0), ("free-body", 20.0)]
+
+
+def reduced_a02_model(tmp, n):
+    """A02's 1-DOF equation as a one-body model (an inverted pendulum with the same A/I), so that
+    Camber's integrator can be measured on the reduced equation at the same tolerances."""
+    length = ((n + 1) / 3.0 + n) / ((n + 1) * 0.5 + n)  # g/L = A/I
+    doc = {"name": f"A02 N={n} reduced", "units": "SI", "gravity": [0, -G, 0],
+           "bodies": [{"name": "bob", "mass": 1.0, "com": [0, length, 0], "inertia": [0, 0, 0, 0, 0, 0]}],
+           "joints": [{"name": "pin0", "type": "revolute", "parent": "ground", "child": "bob", "point": [0, 0, 0],
+                       "axis": [0, 0, 1], "initial_rate": {"angle": -1.0}}]}
+    path = os.path.join(tmp, f"a02-n{n}-reduced.json")
+    with open(path, "w") as f:
+        json.dump(doc, f)
+    return path
+
+
+def end_values(camber, tmp, model, t_end, tol):
+    """The last sample's coordinates of a run, or the failure line of one that stops."""
+    out = os.path.join(tmp, "tol.csv")
+    p = subprocess.run([camber, "simulate", model, "--t-end", str(t_end), "--dt-out", "0.01", "--rtol", str(tol),
+                        "--atol", str(tol), "--out", out], capture_output=True, text=True)
+    if p.returncode == 3:
+        return None, re.search(r"at t = (\S+) s", p.stderr).group(1)
+    if p.returncode != 0:
+        sys.exit(f"doc_figures: `camber simulate {model}` at tolerance {tol} failed (exit {p.returncode}): {p.stderr}")
+    with open(out) as f:
+        rows = list(csv.reader(f))
+    return {k: float(v) for k, v in zip(rows[0], rows[-1]) if k.startswith("q.")}, None
+
+
+def tolerance_table(camber, tmp):
+    head = "| model | reference | quantity | " + " | ".join(f"{t:.0e}" for t in TOLERANCES) + " |"
+    rows = [head, "|---|---|---|" + "---|" * len(TOLERANCES)]
+    cases = [(f"models/benchmarks/{name}.json", name, t_end) for name, t_end in TOL_CASES]
+    cases.insert(3, (reduced_a02_model(tmp, 40), "a02-four-bar-n40, reduced to its 1-DOF equation", 20.0))
+    for model, label, t_end in cases:
+        key = label.split(",")[0]
+        if key in EXACT:
+            channel, ode, y0 = EXACT[key]
+            ref = {channel: rk4(ode, y0, t_end)[0]}
+            what, quantity = "exact", f"`{channel}` [rad]"
+        else:
+            ref, _ = end_values(camber, tmp, model, t_end, 1e-12)
+            what, quantity = "rtol = atol = 1e-12", "every coordinate, max [m or rad]"
+        cells = []
+        for tol in TOLERANCES:
+            got, failed_at = end_values(camber, tmp, model, t_end, tol)
+            cells.append(f"exit 3 at {failed_at} s" if got is None else
+                         f"{max(abs(got[k] - v) for k, v in ref.items()):.1e}")
+        rows.append(f"| {label} | {what} | {quantity} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
 BLOCKS = {
     "docs/coach.md": {"coach-sanity": sanity_table, "coach-modes-80": modes80, "coach-run-stats": run_stats},
-    "docs/benchmarks.md": {"benchmarks-table": benchmarks_table},
+    "docs/benchmarks.md": {"benchmarks-table": benchmarks_table, "benchmarks-tolerance": tolerance_table},
 }
 BEGIN = "<!-- doc_figures: {} (generated by tools/doc_figures.py; do not edit by hand) -->"
 END = "<!-- /doc_figures -->"

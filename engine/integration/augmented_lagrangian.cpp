@@ -4,6 +4,7 @@
 
 #include "engine/core/errors.hpp"
 #include "engine/forces/force_elements.hpp"
+#include "engine/integration/simulation.hpp"
 
 namespace camber {
 
@@ -131,6 +132,10 @@ void AugmentedLagrangianOde::rhs(double t, const double* y, double* ydot) {
     ydot[nf + i] = d_.zdd(free_[i]);
   }
   for (Eigen::Index c = 0; c < d_.xc.size(); ++c) ydot[2 * nf + static_cast<size_t>(c)] = d_.xc_dot(c);
+}
+
+void AugmentedLagrangianOde::errorScaleCaps(std::vector<double>& caps) const {
+  caps = angleErrorCaps(*d_.model, free_, static_cast<int>(d_.xc.size()));
 }
 
 void AugmentedLagrangianOde::stateVector(std::vector<double>& y) const {

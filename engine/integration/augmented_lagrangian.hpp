@@ -45,6 +45,7 @@ class AugmentedLagrangianOde : public OdeSystem {
   void project(double t, const double* y);
   // The state vector of the configuration in d (after a Maggi evaluation: on the constraints).
   void stateVector(std::vector<double>& y) const;
+  void errorScaleCaps(std::vector<double>& caps) const override;
   long evaluations() const { return evals_; }
   const std::vector<int>& freeCoordinates() const { return free_; }
 

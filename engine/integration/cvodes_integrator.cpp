@@ -10,6 +10,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <stdexcept>
 
 #include "engine/core/errors.hpp"
 
@@ -38,6 +40,27 @@ struct CvodesIntegrator::Impl {
   N_Vector* yS = nullptr;
   std::vector<double> pbar;
   long reinits = 0;
+  std::vector<double> caps;  // OdeSystem::errorScaleCaps (empty: scalar tolerances)
+  static int ewt(N_Vector y, N_Vector w, void* ud) {
+    const Impl& p = *static_cast<const Impl*>(ud);
+    const double* yv = N_VGetArrayPointer(y);
+    double* wv = N_VGetArrayPointer(w);
+    for (int i = 0; i < p.n; ++i) {
+      const double m = std::min(std::abs(yv[i]), p.caps[static_cast<size_t>(i)]);
+      wv[i] = 1.0 / (p.opt.rtol * m + p.opt.atol);
+    }
+    return 0;
+  }
+  // Scalar tolerances, or the weights above when the system caps some magnitudes.
+  void setTolerances() {
+    sys->errorScaleCaps(caps);
+    if (caps.empty()) {
+      check(CVodeSStolerances(mem, opt.rtol, opt.atol), "CVodeSStolerances");
+    } else {
+      if (static_cast<int>(caps.size()) != n) throw std::logic_error("errorScaleCaps: one cap per state");
+      check(CVodeWFtolerances(mem, ewt), "CVodeWFtolerances");
+    }
+  }
   std::string last_rhs_error, last_cvodes_message;
 
   // Runs a user callback for CVODES: a NumericalError is recoverable (CVODES retries with a
@@ -109,7 +132,7 @@ void CvodesIntegrator::init(double t0, const double* y0, double t_stop) {
   p.check(CVodeInit(p.mem, Impl::rhs, t0, p.y), "CVodeInit");
   p.check(CVodeSetUserData(p.mem, &p), "CVodeSetUserData");
   p.check(CVodeSetErrHandlerFn(p.mem, Impl::errHandler, &p), "CVodeSetErrHandlerFn");
-  p.check(CVodeSStolerances(p.mem, p.opt.rtol, p.opt.atol), "CVodeSStolerances");
+  p.setTolerances();
   p.A = SUNDenseMatrix(p.n, p.n, p.ctx);
   p.LS = SUNLinSol_Dense(p.y, p.A, p.ctx);
   p.check(CVodeSetLinearSolver(p.mem, p.LS, p.A), "CVodeSetLinearSolver");
@@ -183,6 +206,7 @@ void CvodesIntegrator::reinit(double t, const double* y) {
   Impl& p = *p_;
   std::memcpy(N_VGetArrayPointer(p.y), y, sizeof(double) * static_cast<size_t>(p.n));
   p.check(CVodeReInit(p.mem, t, p.y), "CVodeReInit");
+  p.setTolerances();  // a new partition: other independent coordinates
   ++p.reinits;
   t_ = t;
 }

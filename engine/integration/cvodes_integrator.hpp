@@ -22,6 +22,11 @@ class OdeSystem {
   }
   // The Jacobian ∂f/∂y for the Newton matrix, column-major n × n into `jac`. Systems that do not
   // provide it get CVODES' difference quotients.
+  // Error weights: CVODES weighs component i's local error by 1 / (rtol · min(|y_i|, cap_i) + atol).
+  // A cap bounds the magnitude a relative tolerance applies to where |y_i| says nothing about the
+  // accuracy wanted (a joint angle after many turns). Empty: no caps (|y_i| throughout).
+  // Read at init and at every reinit.
+  virtual void errorScaleCaps(std::vector<double>& caps) const { caps.clear(); }
   virtual bool providesJacobian() const { return false; }
   virtual void jacobian(double t, const double* y, double* jac) { (void)t; (void)y; (void)jac; }
 };

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <functional>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 
@@ -59,6 +60,18 @@ void MultibodyOde::accept() {
   z_acc_ = d_.z;
   zd_acc_ = d_.zd;
   t_acc_ = d_.t;
+}
+
+std::vector<double> angleErrorCaps(const Model& m, const std::vector<int>& coords, int n_controller) {
+  const double none = std::numeric_limits<double>::infinity();
+  std::vector<double> caps(2 * coords.size() + static_cast<size_t>(n_controller), none);
+  for (size_t i = 0; i < coords.size(); ++i)
+    if (m.nodes[static_cast<size_t>(coords[i])].kind == Node::Kind::Revolute) caps[i] = 1.0;
+  return caps;
+}
+
+void MultibodyOde::errorScaleCaps(std::vector<double>& caps) const {
+  caps = angleErrorCaps(*d_.model, d_.part.indep, static_cast<int>(d_.xc.size()));
 }
 
 void MultibodyOde::stateVector(std::vector<double>& y) const {
@@ -242,7 +255,15 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
   // assembly branch (at a singular position) or the integration broke down: a numerical failure,
   // never a result.
   const bool conservative = m.forces.empty() && m.drivers.empty() && d.xc.size() == 0;
+  // The energy scale starts at the work gravity does on each body turning about its joint,
+  // Σ m |g| |c - joint point| (reference configuration): a mechanism released at rest with E = 0
+  // (A01) has a scale from its first sample, not the kinetic energy of one output interval.
   double energy_scale = 0;
+  for (size_t b = 0; b < m.bodies.size(); ++b) {
+    const int j = m.bodies[b].joint;
+    const Eigen::Vector3d pivot = j >= 0 ? m.joints[static_cast<size_t>(j)].point : Eigen::Vector3d::Zero();
+    energy_scale += d.mass[b] * d.gravity.norm() * (d.com_local[b] - pivot).norm();
+  }
   auto checkEnergy = [&]() {
     if (!conservative) return;
     const Channel* E = res.find("energy.total");

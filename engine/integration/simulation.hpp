@@ -13,6 +13,12 @@
 namespace camber {
 
 // The equations of motion as an OdeSystem on the current partition of `d`.
+// The error-weight caps of a state [z_k; ż_k; x_c] over the coordinates k (OdeSystem::
+// errorScaleCaps): 1 rad for a revolute coordinate, whose relative tolerance must not loosen
+// with every turn it makes (rtol 1e-8 on a crank at 96 rad allowed 1e-6 rad per step), none for
+// translations, rates and controller states. docs/formulation.md, "What a tolerance means".
+std::vector<double> angleErrorCaps(const Model& m, const std::vector<int>& coords, int n_controller);
+
 class MultibodyOde : public OdeSystem {
  public:
   MultibodyOde(Data<double>& d, SolverOptions so) : d_(d), so_(so) { accept(); }
@@ -28,6 +34,8 @@ class MultibodyOde : public OdeSystem {
   // Remember the current state as the predictor base for the dependent coordinates.
   void accept();
   void stateVector(std::vector<double>& y) const;
+  // Revolute coordinates weigh their error relative to at most 1 rad (angleErrorCaps).
+  void errorScaleCaps(std::vector<double>& caps) const override;
   long evaluations() const { return evals_; }
 
  private:
@@ -52,11 +60,15 @@ struct SimulationOptions {
   double singular_exit_ratio = 0.4;
   // A conservative mechanism whose energy jumps between two output samples by more than
   // max(energy_jump_factor × rtol, energy_jump_floor) × its energy scale (the largest |E| and
-  // kinetic energy so far) stops with a numerical failure: a change of assembly branch at a
-  // singular position, or a breakdown of the integration. (The floor: each pass of a singular
-  // position still adds an error that the tolerance does not control, docs/formulation.md.)
-  double energy_jump_factor = 100.0;
-  double energy_jump_floor = 1e-3;
+  // kinetic energy so far, and at least Σ m |g| × the distance of each body's centre of mass from
+  // its joint) stops with a numerical failure: a change of assembly branch at a singular position,
+  // a pass that lost the accuracy the tolerance asks for, or a breakdown of the integration.
+  // Measured on A02 (docs/formulation.md): good runs jump by at most 180 × rtol × scale between
+  // samples (most below 20), a pass that spoiled the motion by 2400 ×.
+  double energy_jump_factor = 500.0;
+  // The floor: what double precision keeps near an ill-conditioned position (a slider-crank at
+  // rtol 1e-13 close to its dead centre jumps by 9e-11 of its energy).
+  double energy_jump_floor = 1e-9;
   bool start_in_equilibrium = false;  // vehicles: start from steady straight running
   double equilibrium_speed = 0.0;     // [m/s]
   double max_samples = 1e7;           // output samples per channel a run may record (memory bound)

@@ -248,7 +248,8 @@ EXACT = {  # model: (channel, ODE, initial [angle, rate])
     "a02-four-bar-n40": ("q.pin0.angle", a02_ode(40), [0.0, -1.0]),
 }
 TOL_CASES = [("a01-pendulum", 10.0), ("a02-four-bar-n2", 10.0), ("a02-four-bar-n40", 20.0),
-             ("a04-bricard", 10.0), ("slider-crank", 10.0), ("free-body", 20.0)]
+             ("a04-bricard", 10.0), ("a05-flyball-governor", 10.0), ("slider-crank", 10.0), ("spring-mass", 10.0),
+             ("free-body", 20.0)]
 
 
 def reduced_a02_model(tmp, n):

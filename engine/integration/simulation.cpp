@@ -7,6 +7,7 @@
 #include <functional>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
 
@@ -93,33 +94,30 @@ const Channel* SimulationResult::find(const std::string& name) const {
 ChannelRecorder::ChannelRecorder(const Model& m) : m_(&m) {}
 
 
-void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) const {
+// Every channel in a fixed order: add(name, unit, value) with `name` a callable that builds the
+// name. The first sample of a run takes the names; the others only the values, so that a sample
+// costs no string building or allocation (it was 9 % of a coach run's instructions).
+template <class Add>
+void ChannelRecorder::visit(const Data<double>& d, Add&& add) const {
   const Model& m = *m_;
-  std::vector<std::pair<std::string, std::string>> names;
-  std::vector<double> vals;
-  std::function<void(std::string, std::string, double)> add = [&](std::string n, std::string u, double v) {
-    names.emplace_back(std::move(n), std::move(u));
-    vals.push_back(v);
-  };
   auto unit = [&](int k, bool rate) {
     const bool rot = m.nodes[static_cast<size_t>(k)].kind == Node::Kind::Revolute;
-    return std::string(rot ? (rate ? "rad/s" : "rad") : (rate ? "m/s" : "m"));
+    return rot ? (rate ? "rad/s" : "rad") : (rate ? "m/s" : "m");
   };
-  add("t", "s", d.t);
-  for (int k = 0; k < m.nq(); ++k) add("q." + m.coordName(k), unit(k, false), d.z(k));
-  for (int k = 0; k < m.nq(); ++k) add("qd." + m.coordName(k), unit(k, true), d.zd(k));
-  for (size_t b = 0; b < m.bodies.size(); ++b) {
-    const char* ax[3] = {"x", "y", "z"};
-    for (int i = 0; i < 3; ++i) add("pos." + m.bodies[b].name + "." + ax[i], "m", d.c[b](i));
-  }
+  add([] { return std::string("t"); }, "s", d.t);
+  for (int k = 0; k < m.nq(); ++k) add([&] { return "q." + m.coordName(k); }, unit(k, false), d.z(k));
+  for (int k = 0; k < m.nq(); ++k) add([&] { return "qd." + m.coordName(k); }, unit(k, true), d.zd(k));
+  const char* ax[3] = {"x", "y", "z"};
+  for (size_t b = 0; b < m.bodies.size(); ++b)
+    for (int i = 0; i < 3; ++i) add([&] { return "pos." + m.bodies[b].name + "." + ax[i]; }, "m", d.c[b](i));
   for (size_t e = 0; e < m.forces.size(); ++e) {
     const ForceElement& fe = m.forces[e];
     if (fe.kind == ForceElement::Kind::Tire) {
       const TireReport<double>& t = d.tires[e];
-      const std::string p = "tire." + fe.name + ".";
-      add(p + "fx", "N", t.fx); add(p + "fy", "N", t.fy); add(p + "fz", "N", t.fz);
-      add(p + "mz", "N m", t.mz); add(p + "slip", "-", t.kappa); add(p + "alpha", "rad", t.alpha);
-      add(p + "camber", "rad", t.gamma); add(p + "grip", "-", tireGrip(m, e, t));
+      auto tire = [&](const char* what) { return [&fe, what] { return "tire." + fe.name + "." + what; }; };
+      add(tire("fx"), "N", t.fx); add(tire("fy"), "N", t.fy); add(tire("fz"), "N", t.fz);
+      add(tire("mz"), "N m", t.mz); add(tire("slip"), "-", t.kappa); add(tire("alpha"), "rad", t.alpha);
+      add(tire("camber"), "rad", t.gamma); add(tire("grip"), "-", tireGrip(m, e, t));
       continue;
     }
     if (fe.kind == ForceElement::Kind::AppliedForce || fe.kind == ForceElement::Kind::AppliedTorque ||
@@ -129,8 +127,8 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
     const bool lin = fe.kind == ForceElement::Kind::PointSpringDamper ||
                      (fe.kind == ForceElement::Kind::JointSpringDamper &&
                       m.nodes[static_cast<size_t>(fe.coord)].kind == Node::Kind::Prismatic);
-    add("force." + fe.name + ".length", lin ? "m" : "rad", st.length);
-    add("force." + fe.name + ".force", lin ? "N" : "N m", st.force);
+    add([&] { return "force." + fe.name + ".length"; }, lin ? "m" : "rad", st.length);
+    add([&] { return "force." + fe.name + ".force"; }, lin ? "N" : "N m", st.force);
   }
   // Total linear and angular momentum (about the ground origin), ground axes.
   Vec6<double> H = Vec6<double>::Zero();
@@ -138,26 +136,40 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
     const int n = m.bodies[b].node;
     if (n >= 0) H += bodyInertia(d.mass[b], d.c[b], d.J[b]) * d.Z[static_cast<size_t>(n)];
   }
-  const char* ax[3] = {"x", "y", "z"};
-  for (int i = 0; i < 3; ++i) add(std::string("momentum.linear.") + ax[i], "kg m/s", H(i));
-  for (int i = 0; i < 3; ++i) add(std::string("momentum.angular.") + ax[i], "kg m²/s", H(3 + i));
-  if (m.vehicle.present) vehicleChannels(m, d, add);
+  for (int i = 0; i < 3; ++i) add([&] { return std::string("momentum.linear.") + ax[i]; }, "kg m/s", H(i));
+  for (int i = 0; i < 3; ++i) add([&] { return std::string("momentum.angular.") + ax[i]; }, "kg m²/s", H(3 + i));
+  if (m.vehicle.present) {
+    // (Shared with the sensitivity channels, which pass names as strings: a few per sample.)
+    auto named = [&](const std::string& name, const char* u, double v) { add([&] { return name; }, u, v); };
+    vehicleChannels(m, d, named);
+  }
   const double T = kineticEnergy(d), V = potentialEnergy(d);
-  add("energy.kinetic", "J", T);
-  add("energy.potential", "J", V);
-  add("energy.total", "J", T + V);
+  add([] { return std::string("energy.kinetic"); }, "J", T);
+  add([] { return std::string("energy.potential"); }, "J", V);
+  add([] { return std::string("energy.total"); }, "J", T + V);
   double res = 0;
   for (Eigen::Index i = 0; i < d.phi.size(); ++i) res += d.phi(i) * d.phi(i);
-  add("residual.position", "m", std::sqrt(res));
+  add([] { return std::string("residual.position"); }, "m", std::sqrt(res));
+}
+
+void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) const {
+  const bool first = out.empty();
+  std::vector<Channel> named;
+  vals_.clear();
+  visit(d, [&](auto&& name, const char* unit, double v) {
+    if (first) named.push_back(Channel{name(), unit, {}});
+    vals_.push_back(v);
+  });
+  const std::vector<Channel>& names = first ? named : out;
+  if (vals_.size() != names.size()) throw std::logic_error("ChannelRecorder: the channel list changed during a run");
   // A NaN or an infinity anywhere in the state, a force or an output ends the run (exit 3 from
   // the command line) with the time and the first quantity that went non-finite.
-  for (size_t i = 0; i < vals.size(); ++i)
-    if (!std::isfinite(vals[i]))
-      throw NumericalError(d.t, "output channel " + names[i].first + " is " + (std::isnan(vals[i]) ? "NaN" : "infinite") +
+  for (size_t i = 0; i < vals_.size(); ++i)
+    if (!std::isfinite(vals_[i]))
+      throw NumericalError(d.t, "output channel " + names[i].name + " is " + (std::isnan(vals_[i]) ? "NaN" : "infinite") +
                                     " (the state, a force or a derived quantity went non-finite)");
-  if (out.empty())
-    for (auto& [n, u] : names) out.push_back(Channel{n, u, {}});
-  for (size_t i = 0; i < vals.size(); ++i) out[i].values.push_back(vals[i]);
+  if (first) out = std::move(named);
+  for (size_t i = 0; i < vals_.size(); ++i) out[i].values.push_back(vals_[i]);
 }
 
 // Tire contact lost or regained since the last output: an event with the time.

@@ -102,7 +102,9 @@ class ChannelRecorder {
   void record(const Data<double>& d, std::vector<Channel>& out) const;
 
  private:
+  template <class Add> void visit(const Data<double>& d, Add&& add) const;
   const Model* m_;
+  mutable std::vector<double> vals_;  // one sample's values (kept: no allocation per sample)
 };
 
 // Assemble at t_start and integrate to t_end, recording channels every dt_out.

@@ -74,6 +74,9 @@ QChart* designHistoryChart(const Json& results, const Json& optimize) {
   applyStyle(chart.get(), optimizeTitle(optimize, "design variables per iteration"), Qt::AlignRight);
   auto* ax = iterationAxis(its);
   auto* ay = valueAxis("normalised design variable x = (b − lower)/(upper − lower)  [-]");
+  // Owned by the chart from here (addAxis keeps them there), so that an early return frees them.
+  ax->setParent(chart.get());
+  ay->setParent(chart.get());
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   std::vector<QLineSeries*> lines;
   for (size_t j = 0; j < n; ++j) {
@@ -112,6 +115,8 @@ QChart* objectiveHistoryChart(const Json& results, const Json& optimize) {
   applyStyle(chart.get(), optimizeTitle(optimize, "objectives per iteration"), Qt::AlignRight);
   auto* ax = iterationAxis(its);
   auto* ay = valueAxis("normalised objective f, γ  [-]");
+  ax->setParent(chart.get());  // (as above: freed with the chart on an early return)
+  ay->setParent(chart.get());
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   std::vector<QLineSeries*> lines;
   // γ, the minimax bound, equals the largest f at a converged iterate: drawn as a wide light band

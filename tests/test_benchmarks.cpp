@@ -111,10 +111,9 @@ TEST(A02FourBar, N40PassesSingularPositions) { checkFourBar("a02-four-bar-n40", 
 // I θ̈ = A sin θ with I = (N + 1)/3 + N (rods about their pivots, couplers translating) and
 // A = g ((N + 1)/2 + N), from θ = 0, θ̇ = -1 rad/s; by classical Runge–Kutta with a step far
 // below any error of interest (h = T / 4e5: global error below 1e-11 rad over 20 s).
-double fourBarCrank(int N, double T) {
-  const double A = 9.81 * ((N + 1) * 0.5 + N), I = (N + 1) / 3.0 + N;
-  auto f = [&](double th) { return A / I * std::sin(th); };
-  double th = 0, w = -1;
+// θ(T) of θ̈ = f(θ) from (θ0, θ̇0) by classical Runge–Kutta at h = T / 4e5.
+template <class F>
+double rk4Angle(F f, double th, double w, double T) {
   const int n = 400000;
   const double h = T / n;
   for (int k = 0; k < n; ++k) {
@@ -126,6 +125,11 @@ double fourBarCrank(int N, double T) {
     w += h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
   }
   return th;
+}
+
+double fourBarCrank(int N, double T) {
+  const double A = 9.81 * ((N + 1) * 0.5 + N), I = (N + 1) / 3.0 + N;
+  return rk4Angle([&](double th) { return A / I * std::sin(th); }, 0.0, -1.0, T);
 }
 
 // Issue 12: at every tolerance and step limit, the run either follows the exact motion (the
@@ -216,17 +220,8 @@ void sweepAgainstReference(const std::string& stem, double T, const std::map<std
 }
 
 TEST(A01Pendulum, ErrorFallsWithTheToleranceAgainstExactMotion) {
-  // Point mass on a 1 m rod from the horizontal at rest: θ̈ = -g cos θ, by RK4 at h = 2.5e-5 s.
-  double th = 0, w = 0;
-  const int n = 400000;
-  const double h = 10.0 / n;
-  auto f = [](double a) { return -9.81 * std::cos(a); };
-  for (int k = 0; k < n; ++k) {
-    const double k1t = w, k1w = f(th), k2t = w + 0.5 * h * k1w, k2w = f(th + 0.5 * h * k1t);
-    const double k3t = w + 0.5 * h * k2w, k3w = f(th + 0.5 * h * k2t), k4t = w + h * k3w, k4w = f(th + h * k3t);
-    th += h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t);
-    w += h / 6 * (k1w + 2 * k2w + 2 * k3w + k4w);
-  }
+  // Point mass on a 1 m rod from the horizontal at rest: θ̈ = -g cos θ.
+  const double th = rk4Angle([](double a) { return -9.81 * std::cos(a); }, 0.0, 0.0, 10.0);
   sweepAgainstReference("a01-pendulum", 10.0, {{"q.pivot.angle", th}});
 }
 

@@ -107,10 +107,6 @@ void checkFourBar(const std::string& stem, int N, double t_end, double rtol, dou
 TEST(A02FourBar, N2PassesSingularPositions) { checkFourBar("a02-four-bar-n2", 2, 10.0, 1e-9, 1e-11, 1e-4); }
 TEST(A02FourBar, N40PassesSingularPositions) { checkFourBar("a02-four-bar-n40", 40, 20.0, 1e-8, 1e-10, 2e-2); }
 
-// The exact motion of A02 on its parallelogram branch: the chain turns as one pendulum,
-// I θ̈ = A sin θ with I = (N + 1)/3 + N (rods about their pivots, couplers translating) and
-// A = g ((N + 1)/2 + N), from θ = 0, θ̇ = -1 rad/s; by classical Runge–Kutta with a step far
-// below any error of interest (h = T / 4e5: global error below 1e-11 rad over 20 s).
 // θ(T) of θ̈ = f(θ) from (θ0, θ̇0) by classical Runge–Kutta at h = T / 4e5.
 template <class F>
 double rk4Angle(F f, double th, double w, double T) {
@@ -127,6 +123,10 @@ double rk4Angle(F f, double th, double w, double T) {
   return th;
 }
 
+// The exact motion of A02 on its parallelogram branch: the chain turns as one pendulum,
+// I θ̈ = A sin θ with I = (N + 1)/3 + N (rods about their pivots, couplers translating) and
+// A = g ((N + 1)/2 + N), from θ = 0, θ̇ = -1 rad/s; by classical Runge–Kutta with a step far
+// below any error of interest (h = T / 4e5: global error below 1e-11 rad over 20 s).
 double fourBarCrank(int N, double T) {
   const double A = 9.81 * ((N + 1) * 0.5 + N), I = (N + 1) / 3.0 + N;
   return rk4Angle([&](double th) { return A / I * std::sin(th); }, 0.0, -1.0, T);

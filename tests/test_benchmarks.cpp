@@ -290,6 +290,63 @@ TEST(SliderCrank, ClosureAndEnergy) {
   EXPECT_NEAR(*std::min_element(s.begin(), s.end()), 0.2, 1e-3);
 }
 
+// The branch check of an accepted step (MultibodyOde::branchCheck): a smooth motion leaves a
+// third-order remainder; the position problem converged on the other assembly (the rod flipped
+// over, the slider on the far side of the crank) leaves one of the size of the gap.
+TEST(SliderCrank, BranchCheckSeesTheOtherAssembly) {
+  const Model m = loadModel(benchmarkModel("slider-crank"));
+  int rod = -1;
+  for (int k = 0; k < m.nq(); ++k)
+    if (m.coordName(k) == "crankpin.angle") rod = k;
+  ASSERT_GE(rod, 0);
+  for (double h : {1e-3, 1e-2, 3e-2}) {
+    Data<double> d(m);
+    assemble(d);
+    ASSERT_TRUE(std::find(d.part.dep.begin(), d.part.dep.end(), rod) != d.part.dep.end());
+    MultibodyOde ode(d, SolverOptions{});
+    const VecX<double> z0 = d.z, zd0 = d.zd;
+    // The independent coordinates advanced along their rate: the dependent ones follow on the
+    // same branch, within the trapezoidal remainder z⃛ h³ / 12 (crank at 10 rad/s), far below
+    // their motion in the step.
+    std::vector<double> y;
+    ode.stateVector(y);
+    const size_t ni = d.part.indep.size();
+    for (size_t i = 0; i < ni; ++i) y[i] += y[ni + i] * h;
+    ode.kinematics(h, y.data());
+    EXPECT_EQ(ode.branchCheck().coord, -1) << "h = " << h;
+    double smooth = 0;
+    for (int k : d.part.dep)
+      smooth = std::max(smooth, std::abs(d.z(k) - z0(k) - 0.5 * (zd0(k) + d.zd(k)) * h));
+    EXPECT_LT(smooth, 2.0 * std::pow(10.0 * h, 3)) << "h = " << h;
+    EXPECT_GT(smooth, 0.0) << "h = " << h;
+    // The same independent state, the position problem started on the mirrored rod: the slider
+    // on the far side of the crank.
+    d.z(rod) += M_PI;
+    solvePosition(d, h, SolverOptions{});
+    solveVelocity(d);
+    const MultibodyOde::BranchCheck flipped = ode.branchCheck();
+    EXPECT_GE(flipped.coord, 0) << "h = " << h;
+    EXPECT_GT(flipped.remainder, 1.0) << "h = " << h;
+    EXPECT_GT(flipped.remainder, flipped.motion) << "h = " << h;
+  }
+}
+
+// At rtol = atol = 0.1 the slider-crank's steps grow until the predictor of one lands nearer the
+// other assembly: the position problem flips the rod over (29 rad away from the step's motion
+// at t = 2.46 s). The run stops with the cause instead of returning that motion.
+TEST(SliderCrank, LooseToleranceBranchChangeIsAFailure) {
+  const Model m = loadModel(benchmarkModel("slider-crank"));
+  try {
+    simulate(m, runOptions(10.0, 0.01, 0.1, 0.1));
+    FAIL() << "the run returned a motion after changing its assembly branch";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("changed its assembly branch"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("crankpin.angle"), std::string::npos) << e.what();
+  }
+  // The check stays silent on the ordinary tolerances.
+  for (double tol : {1e-2, 1e-4, 1e-8}) EXPECT_NO_THROW(simulate(m, runOptions(10.0, 0.01, tol, tol))) << tol;
+}
+
 TEST(FreeBody, AngularMomentumConservedThroughFlips) {
   const Model m = loadModel(benchmarkModel("free-body"));
   const SimulationResult r = simulate(m, runOptions(20.0, 0.01, 1e-10, 1e-12));

@@ -63,6 +63,17 @@ void MultibodyOde::accept() {
   t_acc_ = d_.t;
 }
 
+MultibodyOde::BranchCheck MultibodyOde::branchCheck() const {
+  BranchCheck worst;
+  const double h = d_.t - t_acc_;
+  for (int k : d_.part.dep) {
+    const double r = std::abs(d_.z(k) - z_acc_(k) - zd_acc_(k) * h - 0.5 * (d_.zd(k) - zd_acc_(k)) * h);
+    const double motion = (std::abs(zd_acc_(k)) + std::abs(d_.zd(k))) * std::abs(h);
+    if (r > motion && r > worst.remainder) worst = {k, r, motion};
+  }
+  return worst;
+}
+
 std::vector<double> angleErrorCaps(const Model& m, const std::vector<int>& coords, int n_controller) {
   const double none = std::numeric_limits<double>::infinity();
   std::vector<double> caps(2 * coords.size() + static_cast<size_t>(n_controller), none);
@@ -365,6 +376,13 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
     // Accept the step: predictor base for the dependent coordinates, partition health check.
     cv->interpolate(t, yout.data());
     ode.kinematics(t, yout.data());
+    if (const MultibodyOde::BranchCheck b = ode.branchCheck(); b.coord >= 0 && b.remainder > opt.branch_jump_limit)
+      throw NumericalError(t, "the position problem converged " + formatNumber(b.remainder) + " " +
+                                  (m.nodes[static_cast<size_t>(b.coord)].kind == Node::Kind::Revolute ? "rad" : "m") +
+                                  " away from the motion of the last step on coordinate " + m.coordName(b.coord) +
+                                  " (more than " + formatNumber(opt.branch_jump_limit) + " and more than it moved in the step, " +
+                                  formatNumber(b.motion) +
+                                  "): the mechanism changed its assembly branch; a --max-step or a finer --rtol may pass");
     ode.accept();
     if (!d.part.rows.empty()) {
       const double q = partitionQuality(d);

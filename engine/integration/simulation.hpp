@@ -37,6 +37,19 @@ class MultibodyOde : public OdeSystem {
   // Revolute coordinates weigh their error relative to at most 1 rad (angleErrorCaps).
   void errorScaleCaps(std::vector<double>& caps) const override;
   long evaluations() const { return evals_; }
+  // After kinematics at an accepted time t: the dependent coordinate whose position solution is
+  // furthest from the motion since the last accepted state, the remainder
+  // |z - z_acc - ż_acc h - ½ (ż - ż_acc) h| (h = t - t_acc), among the coordinates where it exceeds
+  // the coordinate's whole motion in the step, (|ż_acc| + |ż|) h. On a smooth motion the remainder
+  // is a third-order term, z⃛ h³ / 12, far below the motion; a position Newton that converged on
+  // another assembly branch leaves one of the size of the gap between the branches, with rates of
+  // the ordinary size. coord = -1 when no coordinate's remainder exceeds its motion.
+  struct BranchCheck {
+    int coord = -1;
+    double remainder = 0;  // [rad or m]
+    double motion = 0;     // [rad or m]
+  };
+  BranchCheck branchCheck() const;
 
  private:
   void predict(double t);
@@ -69,6 +82,12 @@ struct SimulationOptions {
   // The floor: what double precision keeps near an ill-conditioned position (a slider-crank at
   // rtol 1e-13 close to its dead centre jumps by 9e-11 of its energy).
   double energy_jump_floor = 1e-9;
+  // Any mechanism: a dependent coordinate whose position solution at an accepted step is more
+  // than this [rad or m] away from the motion since the last step, and further than the
+  // coordinate moved in the step (MultibodyOde::branchCheck), means the position problem
+  // converged on another assembly branch: a numerical failure. (The coach's largest remainder is
+  // 3.4e-3 rad at rtol 1e-2, 2e-6 rad at 1e-7; the benchmarks' below 0.02 from 1e-4 on.)
+  double branch_jump_limit = 0.05;
   bool start_in_equilibrium = false;  // vehicles: start from steady straight running
   double equilibrium_speed = 0.0;     // [m/s]
   double max_samples = 1e7;           // output samples per channel a run may record (memory bound)

@@ -7,3 +7,6 @@ foreach(src ${CAMBER_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE Camber::engine benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE CAMBER_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# process/coach/*: the whole `camber simulate` process, as a user runs it.
+target_compile_definitions(bench_vehicle PRIVATE CAMBER_EXECUTABLE="$<TARGET_FILE:camber>")
+add_dependencies(bench_vehicle camber)

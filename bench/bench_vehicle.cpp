@@ -9,14 +9,27 @@
 //   sim/coach/<maneuver>   wall time of the whole run as `camber simulate --maneuver` makes it
 //                          (equilibrium, integration, output channels), counters: steps, RHS
 //                          evaluations, simulated seconds and simulated / wall time (x_realtime).
+//   process/coach/<maneuver>   the whole `camber simulate <coach> --maneuver <m> --out <csv>`
+//                          process with its default outputs (issue 11's measure): its CPU time
+//                          (user + system, from wait4) as cpu_s, the best of the iterations as
+//                          best_cpu_s, and simulated seconds per best CPU second (x_realtime_cpu).
 //
 // Run: ./build/bench/bench_vehicle [--benchmark_filter=sim/]
 #include <benchmark/benchmark.h>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <deque>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -64,6 +77,50 @@ void benchSim(benchmark::State& state, const Case* c) {
   state.counters["jac_evals"] = static_cast<double>(res.stats.jac_evals);
 }
 
+// One `camber simulate` process; returns its CPU time [s] (user + system).
+double runProcess(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0]);
+  int status = 0;
+  rusage u{};
+  if (wait4(pid, &status, 0, &u) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(args[0] + " simulate failed");
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void benchProcess(benchmark::State& state, const Case* c) {
+  const std::string root = CAMBER_SOURCE_DIR;
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / ("camber-bench-" + std::to_string(getpid()) + ".csv");
+  const std::vector<std::string> args = {CAMBER_EXECUTABLE, "simulate", root + "/models/coach/coach.json", "--maneuver",
+                                         root + "/models/maneuvers/" + c->name + ".json", "--out", out.string()};
+  double best = 1e300, total = 0;
+  try {
+    for (auto _ : state) {
+      const double cpu = runProcess(args);
+      best = std::min(best, cpu);
+      total += cpu;
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+  std::error_code ec;
+  std::filesystem::remove(out, ec);
+  std::filesystem::remove(out.string().substr(0, out.string().size() - 4) + ".units.json", ec);
+  const camber::SimulationOptions o = camber::maneuverOptions(c->maneuver);
+  state.counters["cpu_s"] = total / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["best_cpu_s"] = best;
+  state.counters["x_realtime_cpu"] = (o.t_end - o.t_start) / best;
+}
+
 void registerAll() {
   const std::string root = CAMBER_SOURCE_DIR;
   const camber::Model coach = camber::loadModel(root + "/models/coach/coach.json");
@@ -88,6 +145,11 @@ void registerAll() {
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime()
         ->Iterations(3);
+  for (const Case& c : cases())
+    benchmark::RegisterBenchmark(("process/coach/" + c.name).c_str(), benchProcess, &c)
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime()
+        ->Iterations(5);
 }
 
 }  // namespace

@@ -332,8 +332,8 @@ TEST(SliderCrank, BranchCheckSeesTheOtherAssembly) {
 }
 
 // At rtol = atol = 0.1 the slider-crank's steps grow until the predictor of one lands nearer the
-// other assembly: the position problem flips the rod over (29 rad away from the step's motion
-// at t = 2.46 s). The run stops with the cause instead of returning that motion.
+// other assembly: the position problem flips the rod over at t = 2.46 s (the slider 0.34 m away
+// from the step's motion). The run stops with the cause instead of returning that motion.
 TEST(SliderCrank, LooseToleranceBranchChangeIsAFailure) {
   const Model m = loadModel(benchmarkModel("slider-crank"));
   try {
@@ -341,7 +341,9 @@ TEST(SliderCrank, LooseToleranceBranchChangeIsAFailure) {
     FAIL() << "the run returned a motion after changing its assembly branch";
   } catch (const NumericalError& e) {
     EXPECT_NE(std::string(e.what()).find("changed its assembly branch"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("crankpin.angle"), std::string::npos) << e.what();
+    // Named: one of the two dependent coordinates, the rod's angle or the slider's position.
+    const std::string what = e.what();
+    EXPECT_TRUE(what.find("crankpin.angle") != std::string::npos || what.find("guide.s") != std::string::npos) << what;
   }
   // The check stays silent on the ordinary tolerances.
   for (double tol : {1e-2, 1e-4, 1e-8}) EXPECT_NO_THROW(simulate(m, runOptions(10.0, 0.01, tol, tol))) << tol;

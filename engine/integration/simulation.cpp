@@ -19,23 +19,57 @@
 
 namespace camber {
 
-void MultibodyOde::predict(double t) {
-  // Dependent coordinates start Newton from a first-order prediction off the last accepted
-  // state: one or two iterations suffice, and the solution stays on its assembly branch.
-  const double dt = t - t_acc_;
-  for (int k : d_.part.dep) d_.z(k) = z_acc_(k) + zd_acc_(k) * dt;
+void MultibodyOde::predict(double t, const double* y) {
+  // Dependent coordinates start Newton from a first-order prediction, which keeps the solution
+  // on its assembly branch and needs one or two corrections. The first evaluation at a time
+  // predicts off the last accepted state along its rates. Further evaluations at that time (the
+  // corrector iterations of the step and the difference quotients of CVODES's Jacobian, half of
+  // a run's evaluations) differ from the last solution by a small change of the independent
+  // coordinates only: the constraints linearised there, Δz_d = −Φ_d⁻¹ Φ_i Δz_i with Φ_z and the
+  // factorisation of that solution, leave an error of the order of |Δz_i|², and the position
+  // problem is mostly converged at its first residual. (The chain at one time starts from the
+  // accepted state, so it cannot wander onto another branch.)
+  const auto& ind = d_.part.indep;
+  const auto& dep = d_.part.dep;
+  const bool linearise = !dep.empty() && evaluatedAt(t) && d_.lu_dep.rows() == static_cast<Eigen::Index>(dep.size());
+  if (linearise) {
+    const auto& rows = d_.part.rows;
+    const Eigen::Index nr = static_cast<Eigen::Index>(rows.size());
+    VecX<double> r = VecX<double>::Zero(nr);
+    for (size_t i = 0; i < ind.size(); ++i) {
+      const double dz = y[i] - d_.z(ind[i]);
+      if (dz != 0.0)
+        for (Eigen::Index j = 0; j < nr; ++j) r(j) += d_.phi_z(rows[static_cast<size_t>(j)], ind[i]) * dz;
+    }
+    const VecX<double> dzd = d_.lu_dep.solve(r);
+    for (size_t j = 0; j < dep.size(); ++j) d_.z(dep[j]) -= dzd(static_cast<Eigen::Index>(j));
+  } else if (have_zdd_acc_) {
+    // Second order when the accepted state's accelerations are known (the corrector's last
+    // evaluation at the step's end computed them): one correction instead of two.
+    const double dt = t - t_acc_;
+    for (int k : dep) d_.z(k) = z_acc_(k) + (zd_acc_(k) + 0.5 * zdd_acc_(k) * dt) * dt;
+  } else {
+    const double dt = t - t_acc_;
+    for (int k : dep) d_.z(k) = z_acc_(k) + zd_acc_(k) * dt;
+  }
 }
 
 void MultibodyOde::kinematics(double t, const double* y) {
   const auto& ind = d_.part.indep;
   const size_t ni = ind.size();
+  predict(t, y);
   for (size_t i = 0; i < ni; ++i) {
     d_.z(ind[i]) = y[i];
     d_.zd(ind[i]) = y[ni + i];
   }
   for (Eigen::Index c = 0; c < d_.xc.size(); ++c) d_.xc(c) = y[2 * ni + static_cast<size_t>(c)];
-  predict(t);
   solvePosition(d_, t, so_);
+  dynamics_last_ = false;
+  z_last_ = d_.z;
+  dep_last_ = d_.part.dep;
+  rows_last_ = d_.part.rows;
+  t_last_ = t;
+  have_last_ = true;
   solveVelocity(d_);
 }
 
@@ -44,6 +78,7 @@ void MultibodyOde::evaluate(double t, const double* y) {
   biasAccelerations(d_);
   computeForces(d_);
   solveDynamics(d_);
+  dynamics_last_ = true;
   ++evals_;
 }
 
@@ -57,10 +92,17 @@ void MultibodyOde::rhs(double t, const double* y, double* ydot) {
   for (Eigen::Index c = 0; c < d_.xc.size(); ++c) ydot[2 * ni + static_cast<size_t>(c)] = d_.xc_dot(c);
 }
 
+bool MultibodyOde::evaluatedAt(double t) const {
+  return have_last_ && t == t_last_ && d_.part.dep == dep_last_ && d_.part.rows == rows_last_ && d_.z == z_last_;
+}
+
 void MultibodyOde::accept() {
   z_acc_ = d_.z;
   zd_acc_ = d_.zd;
   t_acc_ = d_.t;
+  have_zdd_acc_ = dynamics_last_ && evaluatedAt(d_.t);
+  if (have_zdd_acc_) zdd_acc_ = d_.zdd;
+  have_last_ = false;  // a new step (or a restart on a new partition) predicts off this state
 }
 
 MultibodyOde::BranchCheck MultibodyOde::branchCheck() const {
@@ -334,6 +376,29 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
                                   formatNumber(al ? 0.0 : partitionQuality(d)) +
                                   " (a singular configuration of the mechanism, or tolerances finer than "
                                   "its equations can be evaluated there: loosen --rtol)");
+    // Accept the step on the partitioned formulation, before the outputs change `d`: predictor
+    // base for the dependent coordinates, branch check, partition quality. The corrector's last
+    // evaluation was at t, at a state within the corrector's tolerance of the accepted one: a
+    // good enough base, and a position solve saved.
+    double q_now = -1;
+    auto atStepEnd = [&] {
+      if (!ode.evaluatedAt(t)) {
+        cv->interpolate(t, yout.data());
+        ode.kinematics(t, yout.data());
+      }
+    };
+    if (!al) {
+      atStepEnd();
+      if (const MultibodyOde::BranchCheck b = ode.branchCheck(); b.coord >= 0 && b.remainder > opt.branch_jump_limit)
+        throw NumericalError(t, "the position problem converged " + formatNumber(b.remainder) + " " +
+                                    (m.nodes[static_cast<size_t>(b.coord)].kind == Node::Kind::Revolute ? "rad" : "m") +
+                                    " away from the motion of the last step on coordinate " + m.coordName(b.coord) +
+                                    " (more than " + formatNumber(opt.branch_jump_limit) + " and more than it moved in the step, " +
+                                    formatNumber(b.motion) +
+                                    "): the mechanism changed its assembly branch; a --max-step or a finer --rtol may pass");
+      ode.accept();
+      if (!d.part.rows.empty()) q_now = partitionQuality(d);
+    }
     // Outputs inside the step just taken, by dense interpolation.
     while (out_index <= n_out && out_time(out_index) <= t + 1e-12) {
       evaluateOutput(out_time(out_index));
@@ -373,19 +438,8 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
       }
       continue;
     }
-    // Accept the step: predictor base for the dependent coordinates, partition health check.
-    cv->interpolate(t, yout.data());
-    ode.kinematics(t, yout.data());
-    if (const MultibodyOde::BranchCheck b = ode.branchCheck(); b.coord >= 0 && b.remainder > opt.branch_jump_limit)
-      throw NumericalError(t, "the position problem converged " + formatNumber(b.remainder) + " " +
-                                  (m.nodes[static_cast<size_t>(b.coord)].kind == Node::Kind::Revolute ? "rad" : "m") +
-                                  " away from the motion of the last step on coordinate " + m.coordName(b.coord) +
-                                  " (more than " + formatNumber(opt.branch_jump_limit) + " and more than it moved in the step, " +
-                                  formatNumber(b.motion) +
-                                  "): the mechanism changed its assembly branch; a --max-step or a finer --rtol may pass");
-    ode.accept();
     if (!d.part.rows.empty()) {
-      const double q = partitionQuality(d);
+      const double q = q_now;
       // The quality one step ahead, extrapolated linearly: a step must not jump over a singular
       // position on the partitioned formulation. (Sensitivity runs keep to re-partitions: their
       // equations are those of the partitioned formulation.)
@@ -393,6 +447,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
       q_prev = q;
       const bool singular_ahead = !hooks && std::min(q, q_next) < opt.singular_enter_ratio * rc0;
       if (q < opt.repartition_ratio * ref_rcond || singular_ahead) {
+        atStepEnd();  // `d` at the step's end again (the outputs moved it)
         Partition np = choosePartition(m, d.phi_z, static_cast<int>(d.part.rows.size()));
         const bool regular = hooks || np.rcond >= opt.singular_enter_ratio * rc0;
         if (np.rcond > 2.0 * q && regular && (np.dep != d.part.dep || np.rows != d.part.rows)) {

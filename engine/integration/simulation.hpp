@@ -33,6 +33,9 @@ class MultibodyOde : public OdeSystem {
   void evaluate(double t, const double* y);
   // Remember the current state as the predictor base for the dependent coordinates.
   void accept();
+  // Whether `d` holds a position and velocity solution at time t on the current partition (the
+  // last evaluation was at t and nothing changed it since).
+  bool evaluatedAt(double t) const;
   void stateVector(std::vector<double>& y) const;
   // Revolute coordinates weigh their error relative to at most 1 rad (angleErrorCaps).
   void errorScaleCaps(std::vector<double>& caps) const override;
@@ -52,11 +55,19 @@ class MultibodyOde : public OdeSystem {
   BranchCheck branchCheck() const;
 
  private:
-  void predict(double t);
+  void predict(double t, const double* y);
   Data<double>& d_;
   SolverOptions so_;
-  VecX<double> z_acc_, zd_acc_;
+  VecX<double> z_acc_, zd_acc_, zdd_acc_;
   double t_acc_ = 0.0;
+  bool have_zdd_acc_ = false;  // zdd_acc_ holds the accelerations at the accepted state
+  bool dynamics_last_ = false;  // the last evaluation computed accelerations (evaluate, not kinematics)
+  // The configuration of the last position solution, its time and partition: the base of the
+  // predictor for another evaluation at that time (predict).
+  VecX<double> z_last_;
+  std::vector<int> dep_last_, rows_last_;
+  double t_last_ = 0.0;
+  bool have_last_ = false;
   long evals_ = 0;
 };
 

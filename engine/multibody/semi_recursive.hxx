@@ -352,6 +352,11 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   // far from the origin, large coordinates) — every row at its rounding level and Newton no
   // longer making progress.
   double err_prev = std::numeric_limits<double>::infinity(), step_prev = err_prev;
+  // A start that meets the tolerance without a correction (an excellent predictor) must meet
+  // it by a margin: the residual left is noise in every later stage, and a corrected solution
+  // (quadratic convergence) is typically that far below the tolerance. Without the margin the
+  // coach's difference-quotient Jacobians saw 1e-12-level noise and its run took 4 % more steps.
+  const double first_tol = 1e-2 * o.position_tol;
   for (int it = 0;; ++it) {
     positionKinematics(d);
     evaluateConstraints(d, true);
@@ -367,7 +372,8 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
     if (corrections_left == 0) break;
     if (corrections_left > 0) {
       --corrections_left;
-    } else if (err <= o.position_tol || (it > 0 && positionStalledAtRounding(d, err, err_prev, step_prev, o))) {
+    } else if (err <= (it == 0 ? first_tol : o.position_tol) ||
+               (it > 0 && positionStalledAtRounding(d, err, err_prev, step_prev, o))) {
       if (plain) break;
       corrections_left = std::max(0, o.ad_corrections - 1);
     }

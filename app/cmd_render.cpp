@@ -18,7 +18,7 @@
 #include "engine/maneuvers/maneuver.hpp"
 #include "engine/project/project.hpp"
 #include "engine/render/camera.hpp"
-#include "engine/render/offscreen/offscreen.hpp"
+#include "app/modules.hpp"
 #include "engine/render/scene.hpp"
 #include "engine/session/session.hpp"
 
@@ -181,23 +181,23 @@ void renderCommand(const Options& o) {
   render::RenderOptions ro;
   ro.forces = o.forces;
   const auto c0 = std::chrono::steady_clock::now();
-  render::OffscreenRenderer renderer(4);
+  const std::unique_ptr<OffscreenContext> renderer = offscreenModule().open(4);  // libcamber-offscreen.so
   const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
   double seconds = 0;
   for (size_t k = 0; k < times.size(); ++k) {
     const render::Pose pose = sampler.at(times[k]);
     const render::OrbitCamera cam = render::presetCamera(scene, pose, *preset, static_cast<double>(size.width) / size.height);
     const auto a = std::chrono::steady_clock::now();
-    const render::Image img = renderer.render(scene, pose, cam, size.width, size.height, ro);
+    const render::Image img = renderer->render(scene, pose, cam, size.width, size.height, ro);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
     const std::string path = frames > 0 ? framePath(o.out, static_cast<int>(k)) : o.out;
-    render::writePng(path, img);
+    renderer->writePng(path, img);
     std::printf("wrote %s (%d x %d, %s camera, t = %.4g s)\n", path.c_str(), size.width, size.height,
                 render::presetName(*preset), pose.t);
   }
   std::printf("%s: %s; %zu frame%s in %.3f s (%.1f ms per frame; context %.3f s; %s)\n", model.name.c_str(), what.c_str(),
               times.size(), times.size() == 1 ? "" : "s", seconds, 1e3 * seconds / static_cast<double>(times.size()), setup,
-              renderer.description().c_str());
+              renderer->description().c_str());
   if (o.forces) {
     if (!run || scene.tires.empty()) std::printf("--forces: nothing to draw (%s)\n", scene.tires.empty() ? "the model has no tires" : "no run");
     else std::printf("tire force arrows: 1 m = %s\n", kiloNewtons(1.0 / scene.force_scale).c_str());
@@ -225,7 +225,7 @@ nlohmann::json renderFrames(const Project& p, const std::string& dir) {
   const std::optional<render::CameraPreset> preset = render::parsePreset(p.frames.camera);
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "figures", ec);
-  std::unique_ptr<render::OffscreenRenderer> renderer;
+  std::unique_ptr<OffscreenContext> renderer;
   std::vector<std::string> used;
   for (size_t i = 0; i < p.maneuvers.size(); ++i) {
     const std::string name = p.maneuvers[i].maneuver.name;
@@ -235,7 +235,7 @@ nlohmann::json renderFrames(const Project& p, const std::string& dir) {
     used.push_back(stem);
     const auto c0 = std::chrono::steady_clock::now();
     try {
-      if (!renderer) renderer = std::make_unique<render::OffscreenRenderer>(4);
+      if (!renderer) renderer = offscreenModule().open(4);  // libcamber-offscreen.so
       const session::ManeuverRun run = session::runManeuver(p, i);
       const render::Scene scene = render::buildScene(run.model, &run.result);
       render::PoseSampler sampler(run.model, &run.result);
@@ -252,7 +252,7 @@ nlohmann::json renderFrames(const Project& p, const std::string& dir) {
         char file[32];
         std::snprintf(file, sizeof file, "-%03d.png", k);
         const std::string rel = "figures/frame-" + stem + file;
-        render::writePng((fs::path(dir) / rel).string(), img);
+        renderer->writePng((fs::path(dir) / rel).string(), img);
         frames.push_back({{"maneuver", name}, {"index", k}, {"t", t}, {"file", rel}, {"camera", p.frames.camera},
                           {"width", p.frames.width}, {"height", p.frames.height}, {"forces", p.frames.forces},
                           {"arrow_newtons_per_metre", p.frames.forces && scene.force_scale > 0 ? 1.0 / scene.force_scale : 0.0}});

@@ -163,3 +163,33 @@ TEST(Batch, BadProjectsExitTwoWithTheFileAndNothingWritten) {
 }
 
 }  // namespace
+
+namespace camber {
+namespace {
+
+// `camber run` with figures, index.html and frames: the report (libcamber-report.so, Qt) and the
+// frames (libcamber-offscreen.so, OSMesa) come from the executable's modules, loaded by this run.
+TEST(Batch, ReportAndFramesComeFromTheModules) {
+  const std::string base = ::testing::TempDir() + "/camber-batch-report";
+  fs::remove_all(base);
+  const std::string project = writeProject(base);
+  nlohmann::json p = nlohmann::json::parse(readFile(project));
+  p["studies"][0]["points"] = 2;
+  p["outputs"] = {{"figures", true}, {"html", true}, {"frames", {{"count", 1}, {"size", {64, 48}}}}};
+  std::ofstream(project) << p.dump(1);
+  const CliRun r = run("run " + project + " --out " + base + "/out --jobs 1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::exists(base + "/out/index.html")) << r.out;
+  size_t pngs = 0;
+  bool frame = false;
+  for (const auto& e : fs::directory_iterator(base + "/out/figures")) {
+    pngs += e.path().extension() == ".png";
+    frame = frame || e.path().filename().string().rfind("frame-", 0) == 0;
+  }
+  EXPECT_GT(pngs, 1u) << r.out;
+  EXPECT_TRUE(frame) << "no frame rendered:\n" << r.out;
+  fs::remove_all(base);
+}
+
+}  // namespace
+}  // namespace camber

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <sys/wait.h>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -216,3 +217,53 @@ TEST(Cli, EvaluatePrintsObjectiveConstraintsAndGradients) {
 }
 
 }  // namespace
+
+namespace {
+
+// The output of a shell command line (stdout and stderr) and its exit code.
+CliRun shell(const std::string& cmd) {
+  CliRun r{0, {}};
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace
+
+// The headless commands start without the heavy libraries (app/modules.hpp): the dynamic loader's
+// own list of what it loads (LD_DEBUG=libs) for a simulation has the engine's libraries and none
+// of OSMesa, LLVM or Qt; `render` loads them through libcamber-offscreen.so.
+TEST(Cli, SimulateLoadsNeitherOsmesaNorQt) {
+  const std::string out = testing::TempDir() + "/modules-sim.csv";
+  const CliRun sim = shell("LD_DEBUG=libs " + kCamber + " simulate " + kModels + "a01-pendulum.json --t-end 0.1 --dt-out 0.05 --out " + out);
+  ASSERT_EQ(sim.code, 0) << sim.out;
+  EXPECT_NE(sim.out.find("libsundials_cvodes"), std::string::npos) << "LD_DEBUG output missing:\n" << sim.out.substr(0, 2000);
+  for (const char* lib : {"libOSMesa", "libLLVM", "libQt6", "libcamber-offscreen", "libcamber-report"})
+    EXPECT_EQ(sim.out.find(lib), std::string::npos) << lib << " was loaded by camber simulate";
+  const CliRun ren = shell("LD_DEBUG=libs " + kCamber + " render " + kModels + "a01-pendulum.json --size 32x32 --out " +
+                           testing::TempDir() + "/modules-render.png");
+  ASSERT_EQ(ren.code, 0) << ren.out.substr(ren.out.size() > 3000 ? ren.out.size() - 3000 : 0);
+  EXPECT_NE(ren.out.find("libcamber-offscreen.so"), std::string::npos);
+  EXPECT_NE(ren.out.find("libOSMesa"), std::string::npos);
+}
+
+// An executable without its modules (copied elsewhere) still simulates, and says which module it
+// cannot find, and where it looked, when asked to render.
+TEST(Cli, MissingModuleIsAClearError) {
+  std::filesystem::path tmp = std::filesystem::path(testing::TempDir()) / "camber-alone";
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp);
+  const std::string dir = std::filesystem::canonical(tmp).string();  // as /proc/self/exe names it
+  std::filesystem::copy_file(kCamber, dir + "/camber");
+  const CliRun sim = shell(dir + "/camber simulate " + kModels + "a01-pendulum.json --t-end 0.1 --dt-out 0.05 --out " + dir + "/s.csv");
+  EXPECT_EQ(sim.code, 0) << sim.out;
+  const CliRun ren = shell(dir + "/camber render " + kModels + "a01-pendulum.json --size 32x32 --out " + dir + "/r.png");
+  EXPECT_EQ(ren.code, 1) << ren.out;
+  EXPECT_NE(ren.out.find("libcamber-offscreen.so"), std::string::npos) << ren.out;
+  EXPECT_NE(ren.out.find(dir + "/libcamber-offscreen.so: not there"), std::string::npos) << ren.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/r.png"));
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,54 @@
+#pragma once
+// Parts of the headless executable that link heavy libraries live in modules that `camber` loads
+// only when a command needs them: the off-screen renderer (OSMesa, which brings LLVM) for
+// `camber render` and the frames of `camber run`, and the batch report (Qt Widgets, Charts, Svg)
+// for `camber run`. Linked into the executable they cost every process 0.06 s and 0.03 s of CPU
+// time at start-up (dynamic loading and relocation): half of a whole `camber simulate` of the
+// step steer (README, "Layout").
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/render/camera.hpp"
+#include "engine/render/gl_renderer.hpp"
+#include "engine/render/offscreen/offscreen.hpp"  // render::Image (the header links nothing)
+#include "engine/render/scene.hpp"
+
+namespace camber::app {
+
+// An OSMesa context with the engine's renderer in it (engine/render/offscreen/offscreen.hpp).
+class OffscreenContext {
+ public:
+  virtual ~OffscreenContext() = default;
+  // One frame; throws render::RenderError.
+  virtual render::Image render(const render::Scene& scene, const render::Pose& pose, const render::OrbitCamera& camera,
+                               int width, int height, const render::RenderOptions& options) = 0;
+  // render::writePng: atomically, InputError naming the path.
+  virtual void writePng(const std::string& path, const render::Image& image) const = 0;
+  virtual std::string description() const = 0;
+};
+
+// The entry of libcamber-offscreen.so (symbol camber_offscreen_module).
+class OffscreenModule {
+ public:
+  virtual ~OffscreenModule() = default;
+  // Throws render::RenderError when OSMesa cannot create the context.
+  virtual std::unique_ptr<OffscreenContext> open(int samples) const = 0;
+};
+
+// The entry of libcamber-report.so (symbol camber_report_module).
+class ReportModule {
+ public:
+  virtual ~ReportModule() = default;
+  // Writes DIR/figures/*.png|svg and DIR/index.html; returns the index path.
+  virtual std::string write(const nlohmann::json& results, const std::string& dir) const = 0;
+};
+
+// The modules, loaded on first use from beside the executable (the build tree: build/app/) or
+// from ../lib/camber (an installation). Throws std::runtime_error naming the file, the places
+// looked in and the loader's reason.
+const OffscreenModule& offscreenModule();
+const ReportModule& reportModule();
+
+}  // namespace camber::app

@@ -1,6 +1,8 @@
 // Identities of the semi-recursive formulation: every quantity computed two ways.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <numeric>
 #include <random>
 
 #include "engine/core/adolc_eigen.hpp"
@@ -313,6 +315,94 @@ TEST(Scalars, AdolcSolveOfZeroValuedRightHandSideDifferentiates) {
     EXPECT_NEAR(xlu(i).getADValue(0), expect(i), 1e-14);
     EXPECT_NEAR(xllt(i).getADValue(0), expect(i), 1e-14);
   }
+}
+
+}  // namespace
+}  // namespace camber
+
+namespace camber {
+namespace {
+
+// A random matrix that is block diagonal after random row and column permutations (blocks of
+// the given sizes), so that BlockLU splits it.
+MatX<double> permutedBlocks(const std::vector<int>& sizes, unsigned seed) {
+  std::mt19937 gen(seed);
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  int n = 0;
+  for (int s : sizes) n += s;
+  MatX<double> a = MatX<double>::Zero(n, n);
+  int at = 0;
+  for (int s : sizes) {
+    for (int i = 0; i < s; ++i)
+      for (int j = 0; j < s; ++j) a(at + i, at + j) = U(gen) + (i == j ? 2.0 : 0.0);
+    at += s;
+  }
+  std::vector<int> pr(static_cast<size_t>(n)), pc(static_cast<size_t>(n));
+  std::iota(pr.begin(), pr.end(), 0);
+  std::iota(pc.begin(), pc.end(), 0);
+  std::shuffle(pr.begin(), pr.end(), gen);
+  std::shuffle(pc.begin(), pc.end(), gen);
+  MatX<double> p(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) p(i, j) = a(pr[static_cast<size_t>(i)], pc[static_cast<size_t>(j)]);
+  return p;
+}
+
+// The loop-by-loop factorisation against one LU of the whole matrix: solves (vectors, several
+// right-hand sides, transposed) to rounding, the condition estimate against the exact 1-norm
+// condition, over several block patterns; a matrix without blocks and a singular pattern stay whole.
+TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
+  const std::vector<std::vector<int>> patterns = {{5, 6, 5, 5}, {1, 1, 3}, {2, 7}, {4, 4, 4, 4, 4}, {9}};
+  for (size_t c = 0; c < patterns.size(); ++c) {
+    const MatX<double> a = permutedBlocks(patterns[c], 11u + static_cast<unsigned>(c));
+    const Eigen::Index n = a.rows();
+    BlockLU<double> lu;
+    lu.compute(a);
+    EXPECT_EQ(lu.blocks(), static_cast<int>(patterns[c].size())) << "pattern " << c;
+    const Eigen::PartialPivLU<MatX<double>> whole(a);
+    const VecX<double> b = VecX<double>::LinSpaced(n, -1.0, 2.0);
+    const MatX<double> B = MatX<double>::Random(n, 4);
+    const double scale = whole.inverse().cwiseAbs().colwise().sum().maxCoeff() * 10;
+    EXPECT_LT((lu.solve(b) - whole.solve(b)).norm(), 1e-13 * scale) << c;
+    EXPECT_LT((lu.solve(B) - whole.solve(B)).norm(), 1e-13 * scale) << c;
+    const VecX<double> yt = whole.transpose().solve(b);
+    EXPECT_LT((lu.solveTransposed(b) - yt).norm(), 1e-13 * scale) << c;
+    EXPECT_LT((a * lu.solve(B) - B).norm(), 1e-13 * scale) << c;
+    const double exact = 1.0 / (a.cwiseAbs().colwise().sum().maxCoeff() * whole.inverse().cwiseAbs().colwise().sum().maxCoeff());
+    EXPECT_GE(lu.rcond(), exact * (1 - 1e-12)) << c;  // the estimate bounds ‖A⁻¹‖ from below
+    EXPECT_LE(lu.rcond(), 10 * exact) << c;
+  }
+  // A full row couples everything: one block. A zero column: a non-square component, one block.
+  MatX<double> coupled = permutedBlocks({3, 3}, 5);
+  coupled.row(0).setConstant(0.5);
+  BlockLU<double> lu;
+  lu.compute(coupled);
+  EXPECT_EQ(lu.blocks(), 1);
+  MatX<double> singular = permutedBlocks({3, 3}, 6);
+  singular.col(2).setZero();
+  lu.compute(singular);
+  EXPECT_EQ(lu.blocks(), 1);
+  EXPECT_LT(lu.rcond(), 1e-12);
+}
+
+// The coach's dependent block splits into its front and rear, and the partition quality is the same
+// figure as one LU of the whole block gives (within the estimator's factor).
+TEST(BlockLU, CoachDependentBlockSplitsIntoItsLoops) {
+  const Model m = loadModel(std::string(CAMBER_SOURCE_DIR) + "/models/coach/coach.json");
+  Data<double> d(m);
+  assemble(d);
+  // The front (both double wishbones and the steering linkage, 11 equations) and the rear (the
+  // axle's links, 10): each small enough for Eigen's unblocked LU (at most 16).
+  ASSERT_EQ(d.lu_dep.blocks(), 2);
+  EXPECT_EQ(d.lu_dep.blockSize(0) + d.lu_dep.blockSize(1), static_cast<int>(d.part.rows.size()));
+  for (int k = 0; k < 2; ++k) EXPECT_LE(d.lu_dep.blockSize(k), 16);
+  const Eigen::Index nr = static_cast<Eigen::Index>(d.part.rows.size());
+  MatX<double> Jd(nr, nr);
+  for (Eigen::Index i = 0; i < nr; ++i)
+    for (Eigen::Index j = 0; j < nr; ++j) Jd(i, j) = d.phi_z(d.part.rows[static_cast<size_t>(i)], d.part.dep[static_cast<size_t>(j)]);
+  const double whole = Eigen::PartialPivLU<MatX<double>>(Jd).rcond();
+  EXPECT_GT(partitionQuality(d), 0.1 * whole);
+  EXPECT_LT(partitionQuality(d), 10 * whole);
 }
 
 }  // namespace

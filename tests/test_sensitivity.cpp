@@ -417,14 +417,16 @@ TEST(Sensitivity, CoachGradientRunThroughRepartitionsCompletes) {
 }
 
 // The design the optimizer reported failing (l0_f = 0.2068 m, l0_r = 0.2109 m): objective and
-// constraint gradients against central differences, as in tests/test_objectives.cpp (rtol 1e-9,
-// relative step 1e-3, 2e-4; measured 3e-6 … 2.2e-5). With the current engine that design
+// constraint gradients against central differences (relative step 1e-3, bound 2e-4; measured
+// 1e-6 … 2.3e-5). At rtol 1e-11: at the 1e-9 of tests/test_objectives.cpp the runs' own error
+// (2e-6 of a_y against a 1e-11 run, different in each of the two runs) made the differences
+// wander from 2e-5 to 1e-3 as the step sequences changed. With the current engine that design
 // does not re-partition (the ones that do are above); the test keeps it as the optimizer's case.
 TEST(Sensitivity, CoachOptimizerDesignGradientMatchesFiniteDifferences) {
   Maneuver man = loadManeuver(std::string(CAMBER_SOURCE_DIR) + "/models/maneuvers/step-steer.json");
   man.t_end = 2.6;
-  man.integrator.rtol = 1e-9;
-  man.integrator.atol = 1e-11;
+  man.integrator.rtol = 1e-11;
+  man.integrator.atol = 1e-13;
   const std::map<std::string, double> design{{"l0_f", 0.2068}, {"l0_r", 0.2109}};
   const Model m = applyManeuver(loadModel(coachFile(), design), man);
   const std::vector<std::string> names{"l0_f", "l0_r"};

@@ -6,6 +6,7 @@
 #include <Eigen/LU>
 
 #include "engine/model/model.hpp"
+#include "engine/multibody/block_lu.hpp"
 #include "engine/multibody/spatial.hpp"
 
 namespace camber {
@@ -57,12 +58,12 @@ struct Data {
   // Constraints: values, Jacobian Φ_z, and Φ̈ at z̈ = 0 (the acceleration bias).
   VecX<S> phi, phi_bias;
   MatX<S> phi_z;
-  Eigen::PartialPivLU<MatX<S>> lu_dep;  // factorization of Φ_d (selected rows × dependent)
+  BlockLU<S> lu_dep;  // factorization of Φ_d (selected rows × dependent), loop by loop
   // Traceless AD only: the factorization of Φ_d's values from a double evaluation at the same
   // state. When set, solves with Φ_d use x = A⁻¹ b, dx = A⁻¹ (db - dA x) in double arithmetic
   // instead of an LU in AD scalars, and the position problem takes its single AD correction
   // with it (see depSolve in semi_recursive.hxx).
-  const Eigen::PartialPivLU<MatX<double>>* lu_value = nullptr;
+  const BlockLU<double>* lu_value = nullptr;
   // With lu_value: the double constraint Jacobian Φ_z at the same state. When no constraint
   // depends on a parameter, the position stage then gets its derivatives without evaluating
   // the constraints in AD first: dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_k dz_k).

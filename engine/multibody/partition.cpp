@@ -49,7 +49,9 @@ Partition choosePartition(const Model& m, const MatX<double>& phi_z, int rank, d
   MatX<double> Jd(r, r);
   for (int i = 0; i < r; ++i)
     for (int j = 0; j < r; ++j) Jd(i, j) = phi_z(P.rows[static_cast<size_t>(i)], P.dep[static_cast<size_t>(j)]);
-  P.rcond = r > 0 ? Eigen::PartialPivLU<MatX<double>>(Jd).rcond() : 1.0;
+  BlockLU<double> dep_lu;  // as the dependent block will be factored (partitionQuality)
+  if (r > 0) dep_lu.compute(Jd);
+  P.rcond = r > 0 ? dep_lu.rcond() : 1.0;
   return P;
 }
 

@@ -200,7 +200,7 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       const Eigen::Index nr = b.size();
       VecX<double> bv(nr);
       for (Eigen::Index i = 0; i < nr; ++i) bv(i) = b(i).getValue();
-      const VecX<double> xv = transposed ? VecX<double>(d.lu_value->transpose().solve(bv)) : VecX<double>(d.lu_value->solve(bv));
+      const VecX<double> xv = transposed ? VecX<double>(d.lu_value->solveTransposed(bv)) : VecX<double>(d.lu_value->solve(bv));
       // A x (or Aᵀ x) with x passive: its derivatives are dA x.
       VecX<S> Ax(nr);
       for (Eigen::Index i = 0; i < nr; ++i) {
@@ -217,13 +217,13 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       VecX<double> r(nr);
       for (size_t j = 0; j < adtl::getNumDir(); ++j) {
         for (Eigen::Index i = 0; i < nr; ++i) r(i) = b(i).getADValue(j) - Ax(i).getADValue(j);
-        const VecX<double> dx = transposed ? VecX<double>(d.lu_value->transpose().solve(r)) : VecX<double>(d.lu_value->solve(r));
+        const VecX<double> dx = transposed ? VecX<double>(d.lu_value->solveTransposed(r)) : VecX<double>(d.lu_value->solve(r));
         for (Eigen::Index i = 0; i < nr; ++i) x(i).setADValue(j, dx(i));
       }
       return x;
     }
   }
-  if (transposed) return d.lu_dep.transpose().solve(b);
+  if (transposed) return d.lu_dep.solveTransposed(b);
   return d.lu_dep.solve(b);
 }
 

@@ -218,8 +218,12 @@ TEST(Studies, MultistartConvergesToOneOptimumAndAgreesWithTheSweep) {
   EXPECT_NEAR(m["clusters"][0]["x"][0].get<double>(), 0.5, 2e-3);
   for (size_t i = 0; i < 8; ++i) EXPECT_EQ(m["runs"][i]["cluster"], 0) << m["runs"][i].dump();
   EXPECT_TRUE(m["agrees_with_sweep"].get<bool>());
-  // The global method gets near it too (stochastic but seeded by NLopt's default).
+  // The global method gets near it too (stochastic, seeded by the optimizer: the clock's seed
+  // gave 0.135 now and then, outside this band).
   EXPECT_NEAR(m["runs"][8]["end"]["gamma"].get<double>(), 0.13, 5e-3);
+  // ... and a second run of the project gives the same numbers.
+  const nlohmann::json again = runStudies(p, ev, {ex.get(), nullptr, nullptr});
+  EXPECT_EQ(again["studies"][1]["runs"][8]["end"].dump(), m["runs"][8]["end"].dump());
 }
 
 TEST(Studies, ProcessPoolGivesTheSerialNumbers) {

@@ -194,6 +194,9 @@ OptimizerRun runOptimizer(size_t n, const DesignFunction& f, const OptimizerSett
     return out;
   }
   const size_t nv = n + (r.minimax ? 1 : 0);
+  // The stochastic methods (ISRES) draw from NLopt's generator, seeded from the clock unless set:
+  // a fixed seed makes every run of a project give the same numbers.
+  nlopt::srand(1);
   nlopt::opt opt(algorithmOf(s.algorithm), static_cast<unsigned>(nv));
   std::vector<double> lb(nv, 0.0), ub(nv, 1.0);
   std::vector<double> v(x0);

@@ -18,8 +18,9 @@ struct CliRun {
   std::string out;
 };
 
-inline CliRun run(const std::string& args) {
-  const std::string cmd = kCamber + " " + args + " 2>&1";
+// Any shell command line (environment settings, another executable), stdout and stderr together.
+inline CliRun shell(const std::string& command) {
+  const std::string cmd = command + " 2>&1";
   CliRun r{0, {}};
   FILE* p = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf{};
@@ -28,6 +29,8 @@ inline CliRun run(const std::string& args) {
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
 }
+
+inline CliRun run(const std::string& args) { return shell(kCamber + " " + args); }
 
 // The bundled inputs the command-line tests start from.
 inline const std::string kSrc = CAMBER_SOURCE_DIR;

@@ -218,20 +218,7 @@ TEST(Cli, EvaluatePrintsObjectiveConstraintsAndGradients) {
 
 }  // namespace
 
-namespace {
-
-// The output of a shell command line (stdout and stderr) and its exit code.
-CliRun shell(const std::string& cmd) {
-  CliRun r{0, {}};
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-}  // namespace
+using camber::test::shell;
 
 // The headless commands start without the heavy libraries (app/modules.hpp): the dynamic loader's
 // own list of what it loads (LD_DEBUG=libs) for a simulation has the engine's libraries and none

@@ -4,6 +4,8 @@
 //
 //   ad/double                  the plain double RHS (reference cost)
 //   ad/traceless-fullAD        adtl::adouble, 19 directions, through the whole evaluation
+//   ad/forward-fullAD          camber::Fwd (Eigen's AutoDiffScalar, 20 fixed directions, 19 of
+//                              them seeded), through the same evaluation
 //   ad/tape-record             taping the same evaluation (adouble on a tape, engine TapedRhs,
 //                              as SensitivityMethod::Tape records it): the retape cost
 //   ad/tape-fov_forward        replaying the tape in vector forward mode (fov_forward), 19
@@ -85,6 +87,32 @@ void benchDouble(benchmark::State& state) {
     evaluateMotion(d, 0.0, zi.data(), zdi.data());
     benchmark::DoNotOptimize(d.zdd_i.data());
   }
+}
+
+// The same workspace in the fixed-width forward type (engine/core/forward_ad.hpp).
+Data<Fwd> seededForward(const Setup& s) {
+  Data<Fwd> a(s.model);
+  a.part = s.d.part;
+  for (Eigen::Index k = 0; k < s.d.z.size(); ++k) {
+    a.z(k) = s.d.z(k);
+    a.zd(k) = s.d.zd(k);
+  }
+  for (size_t j = 0; j < s.params.size(); ++j)
+    setDerivative(a.params[static_cast<size_t>(s.params[j])], static_cast<int>(j), 1.0);
+  resolveConstants(a);
+  return a;
+}
+
+void benchForward(benchmark::State& state) {
+  Setup& s = setup();
+  Data<Fwd> a = seededForward(s);
+  const auto zi = indep(s.d, false), zdi = indep(s.d, true);
+  std::vector<Fwd> azi(zi.begin(), zi.end()), azdi(zdi.begin(), zdi.end());
+  for (auto _ : state) {
+    evaluateMotion(a, 0.0, azi.data(), azdi.data());
+    benchmark::DoNotOptimize(a.zdd_i.data());
+  }
+  state.counters["directions"] = static_cast<double>(s.params.size());
 }
 
 void benchTraceless(benchmark::State& state) {
@@ -179,9 +207,19 @@ int main(int argc, char** argv) {
         scale = std::max(scale, std::abs(t));
       }
     std::printf("tape vs traceless derivatives: max difference %.3g of max %.3g\n", worst, scale);
+    Data<Fwd> f = seededForward(s);
+    std::vector<Fwd> fzi(zi.begin(), zi.end()), fzdi(zdi.begin(), zdi.end());
+    evaluateMotion(f, 0.0, fzi.data(), fzdi.data());
+    worst = 0;
+    for (size_t i = 0; i < ni; ++i)
+      for (size_t j = 0; j < np; ++j)
+        worst = std::max(worst, std::abs(derivative(f.zdd_i(static_cast<Eigen::Index>(i)), static_cast<int>(j)) -
+                                         a.zdd_i(static_cast<Eigen::Index>(i)).getADValue(j)));
+    std::printf("forward (Fwd) vs traceless derivatives: max difference %.3g of max %.3g\n", worst, scale);
   }
   benchmark::RegisterBenchmark("ad/double", benchDouble)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/traceless-fullAD", benchTraceless)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("ad/forward-fullAD", benchForward)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/tape-record", benchTapeRecord)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/tape-fov_forward", benchTapeForward)->Unit(benchmark::kMicrosecond);
   benchmark::RunSpecifiedBenchmarks();

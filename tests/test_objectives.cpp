@@ -19,16 +19,22 @@ Maneuver tight(const std::string& stem, double t_end) {
 }
 
 // Central differences of value(b) with relative step h; compares objective and constraints.
+// fd_rtol > 0: the differenced runs at that tolerance (atol 1e-2 × it) instead of the maneuver's.
 void checkGradients(const Maneuver& man, const std::vector<std::string>& names, double rel_step, double tol,
-                    double constraint_tol) {
+                    double constraint_tol, double fd_rtol = 0) {
   const Model m = applyManeuver(loadModel(coachFile()), man);
   const std::vector<int> sel = selectParameters(m, names);
   const Evaluation ad = evaluateManeuver(m, man, sel);
+  Maneuver fd_man = man;
+  if (fd_rtol > 0) {
+    fd_man.integrator.rtol = fd_rtol;
+    fd_man.integrator.atol = 1e-2 * fd_rtol;
+  }
   for (size_t j = 0; j < sel.size(); ++j) {
     const std::string& n = names[j];
     const double b = m.parameters[static_cast<size_t>(sel[j])].value, h = rel_step * std::abs(b);
-    const Evaluation ep = evaluateManeuver(applyManeuver(loadModel(coachFile(), {{n, b + h}}), man), man, {});
-    const Evaluation em = evaluateManeuver(applyManeuver(loadModel(coachFile(), {{n, b - h}}), man), man, {});
+    const Evaluation ep = evaluateManeuver(applyManeuver(loadModel(coachFile(), {{n, b + h}}), fd_man), fd_man, {});
+    const Evaluation em = evaluateManeuver(applyManeuver(loadModel(coachFile(), {{n, b - h}}), fd_man), fd_man, {});
     const std::pair<const Criterion*, std::pair<double, double>> rows[] = {
         {&ad.objective, {ep.objective.value, em.objective.value}},
         {&ad.grip, {ep.grip.value, em.grip.value}},
@@ -57,11 +63,13 @@ TEST(Objectives, ComfortGradientMatchesFiniteDifferences) {
   // amplified by the KS aggregate), so the largest step and 2e-3 are used for them; at that
   // step the objective's central difference is within 2.5e-4 of AD (truncation), compared to 5e-4.
   checkGradients(man, {"c1_f"}, 1e-2, 5e-4, 2e-3);
-  // The air spring's free length acts strongly (truncation error 1 % at a 1e-2 step). With the
-  // dampers' C2 knee blend the central differences of the grip aggregate scatter by 6e-4, 4e-4
-  // and 1e-4 around the AD value at relative steps 3e-4, 1e-3, 3e-3 (rtol 1e-9), so the
-  // constraints are compared to 1e-3.
-  checkGradients(man, {"l0_r"}, 1e-3, 2e-4, 1e-3);
+  // The air spring's free length acts strongly (truncation error 1 % at a 1e-2 step, 4e-4 at
+  // 3e-3). At rtol 1e-9 the differenced runs' noise scatters the central differences of ψc by
+  // 1e-3 of the derivative (-0.19619, -0.19603, -0.19624, -0.19605 at relative steps 3e-3, 1e-3,
+  // 3e-4, 1e-4; AD -0.196272), so they run at rtol 1e-11, where they converge on the AD value
+  // (-0.196190, -0.196244, -0.196270, -0.196272 at the same steps). At 3e-4: within 1e-5 (ψc) and
+  // 2e-5 (grip) of AD.
+  checkGradients(man, {"l0_r"}, 3e-4, 1e-4, 1e-4, 1e-11);
 }
 
 // Objective values: ψh is minus the area under a_y in the transient window, so it is negative

@@ -110,6 +110,13 @@ TEST(Sensitivity, DependentSensitivitiesSatisfyTheConstraints) {
 
 #include "engine/maneuvers/maneuver.hpp"
 
+#include <random>
+
+#include "engine/core/quiet_stderr.hpp"
+#include "engine/integration/equilibrium.hpp"
+#include "engine/multibody/partition.hpp"
+#include "engine/multibody/semi_recursive.hpp"
+
 namespace camber {
 namespace {
 
@@ -123,15 +130,20 @@ Maneuver coachManeuver(const std::string& stem, double t_end, double rtol) {
   return man;
 }
 
-// AD on the coach against central differences of whole runs (equilibrium included).
+// AD on the coach (rtol 1e-9) against central differences of whole runs (equilibrium included).
+// The differenced runs take rtol fd_rtol: through a transient, at 1e-9 their integration noise,
+// divided by the step, scatters the differences by up to 1e-3 of the derivative (measured on ψc
+// d/dl0_r, test_objectives.cpp), more than the comparison allows, so those take 1e-11.
 void coachAgainstFiniteDifferences(const std::string& stem, double t_end, const std::string& param,
-                                   const std::vector<std::string>& channels, double rel_step, double tol) {
+                                   const std::vector<std::string>& channels, double rel_step, double tol,
+                                   double fd_rtol = 1e-11) {
   const Maneuver man = coachManeuver(stem, t_end, 1e-9);
+  const Maneuver fd_man = coachManeuver(stem, t_end, fd_rtol);
   const Model m = applyManeuver(loadModel(coachFile()), man);
   const SensitivityResult r = simulateWithSensitivities(m, maneuverOptions(man), selectParameters(m, {param}));
   const double b = m.parameters[static_cast<size_t>(m.findParameter(param))].value, h = rel_step * std::abs(b);
-  const SimulationResult rp = simulate(applyManeuver(loadModel(coachFile(), {{param, b + h}}), man), maneuverOptions(man));
-  const SimulationResult rm = simulate(applyManeuver(loadModel(coachFile(), {{param, b - h}}), man), maneuverOptions(man));
+  const SimulationResult rp = simulate(applyManeuver(loadModel(coachFile(), {{param, b + h}}), fd_man), maneuverOptions(fd_man));
+  const SimulationResult rm = simulate(applyManeuver(loadModel(coachFile(), {{param, b - h}}), fd_man), maneuverOptions(fd_man));
   for (const std::string& ch : channels) {
     const auto& vp = test::channel(rp, ch);
     const auto& vm = test::channel(rm, ch);
@@ -152,10 +164,11 @@ void coachAgainstFiniteDifferences(const std::string& stem, double t_end, const 
 // The initial sensitivities of a run that starts in equilibrium (implicit function theorem on
 // the equilibrium equations, exact Jacobians from ADOL-C) against differences of equilibria.
 TEST(Sensitivity, CoachEquilibriumStateMatchesFiniteDifferences) {
+  // The first 0.05 s only, the differenced equilibria at the AD run's tolerance.
   coachAgainstFiniteDifferences("step-steer", 0.05, "l0_f", {"q.chassis.z", "q.chassis.pitch", "q.upper_arm_fl.angle"},
-                                1e-4, 1e-5);
+                                1e-4, 1e-5, 1e-9);
   coachAgainstFiniteDifferences("step-steer", 0.05, "k_r", {"q.chassis.z", "q.chassis.pitch", "q.stab_rl.angle"}, 1e-4,
-                                1e-5);
+                                1e-5, 1e-9);
 }
 
 // Through the step steer's transient: roll against the front stabilizer bar stiffness.
@@ -206,6 +219,135 @@ TEST(Sensitivity, ImplicitDynamicsEqualsFullAD) {
   const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::ImplicitDynamics);
   const SensitivityResult b = simulateWithSensitivities(m, maneuverOptions(man), sel, SensitivityMethod::FullAD);
   expectSameSensitivities(m, sel, a, b, 1e-6);
+}
+
+// The fixed-width forward types (Eigen's AutoDiffScalar, the default path's scalars) through the
+// whole coach evaluation (position Newton, velocities, tires, dampers, mass matrix, Cholesky)
+// against ADOL-C's traceless mode, at states along the bump run (tires on the bumps, dampers
+// past their knees): every parameter seeded together with random state directions, the chunks
+// of directions of each forward type (20 and 4 wide) against one traceless evaluation. They are the same
+// derivatives of the same code, so they agree to rounding.
+TEST(ForwardMode, CoachDerivativesMatchAdolcTraceless) {
+  const Maneuver man = coachManeuver("speed-bumps", 1.2, 1e-8);
+  const Model m = applyManeuver(loadModel(coachFile()), man);
+  const auto sel = selectParameters(m, {"all"});
+  const int np = static_cast<int>(sel.size());
+  ASSERT_GT(np, kForwardDirections);  // the wide forward type needs two chunks
+  Data<double> d(m);
+  assemble(d);
+  EquilibriumOptions eo;
+  eo.speed = man.speed;
+  solveEquilibrium(d, eo);
+  MultibodyOde ode(d, SolverOptions{});
+  std::vector<double> y;
+  ode.stateVector(y);
+  const int n = static_cast<int>(y.size()), ni = static_cast<int>(d.part.indep.size());
+  CvodesIntegrator cv(ode, man.integrator);
+  cv.init(d.t, y.data(), 1.2);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::vector<double>> dir(static_cast<size_t>(np), std::vector<double>(static_cast<size_t>(n)));
+  for (auto& v : dir)
+    for (double& x : v) x = u(rng);
+  QuietStderr quiet;  // adtl::setNumDir warns on every call
+  adtl::setNumDir(static_cast<size_t>(np));
+  int states = 0;
+  for (double t_check : {0.3, 0.75, 0.9, 1.1}) {
+    while (cv.time() < t_check) cv.step();
+    cv.interpolate(t_check, y.data());
+    ode.evaluate(t_check, y.data());
+    // Seeds: direction j = dir[j] on the state and the unit vector of parameter j.
+    auto seedOf = [&](auto& a, auto& zi, auto& zdi, int c0, int cols) {
+      using A = std::decay_t<decltype(zi[0])>;
+      a.part = d.part;
+      for (Eigen::Index k = 0; k < d.z.size(); ++k) {
+        a.z(k) = d.z(k);
+        a.zd(k) = d.zd(k);
+      }
+      zi.assign(static_cast<size_t>(ni), A(0.0));
+      zdi.assign(static_cast<size_t>(ni), A(0.0));
+      for (int i = 0; i < ni; ++i) {
+        zi[static_cast<size_t>(i)] = d.z(d.part.indep[static_cast<size_t>(i)]);
+        zdi[static_cast<size_t>(i)] = d.zd(d.part.indep[static_cast<size_t>(i)]);
+        for (int jj = 0; jj < cols; ++jj) {
+          setDerivative(zi[static_cast<size_t>(i)], jj, dir[static_cast<size_t>(c0 + jj)][static_cast<size_t>(i)]);
+          setDerivative(zdi[static_cast<size_t>(i)], jj, dir[static_cast<size_t>(c0 + jj)][static_cast<size_t>(ni + i)]);
+        }
+      }
+      for (Eigen::Index c = 0; c < d.xc.size(); ++c) {
+        a.xc(c) = d.xc(c);
+        for (int jj = 0; jj < cols; ++jj)
+          setDerivative(a.xc(c), jj, dir[static_cast<size_t>(c0 + jj)][static_cast<size_t>(2 * ni + c)]);
+      }
+      for (size_t p = 0; p < a.params.size(); ++p) a.params[p] = d.params[p];
+      for (int jj = 0; jj < cols; ++jj) setDerivative(a.params[static_cast<size_t>(sel[static_cast<size_t>(c0 + jj)])], jj, 1.0);
+      resolveConstants(a);
+    };
+    Data<adtl::adouble> ta(m);
+    std::vector<adtl::adouble> tzi, tzdi;
+    seedOf(ta, tzi, tzdi, 0, np);
+    evaluateMotion(ta, t_check, tzi.data(), tzdi.data());
+    // Each forward width in chunks of its own size over every parameter: the wide type in two
+    // chunks, the narrow one in six.
+    auto compare = [&](auto tag, double& worst, double& scale) {
+      using A = decltype(tag);
+      const int w = ForwardAD<A>::directions();
+      for (int c0 = 0; c0 < np; c0 += w) {
+        const int cols = std::min(w, np - c0);
+        Data<A> fa(m);
+        std::vector<A> fzi, fzdi;
+        seedOf(fa, fzi, fzdi, c0, cols);
+        evaluateMotion(fa, t_check, fzi.data(), fzdi.data());
+        for (int jj = 0; jj < cols; ++jj) {
+          for (int i = 0; i < ni; ++i) {
+            const double x = derivative(fa.zdd_i(i), jj), r = derivative(ta.zdd_i(i), c0 + jj);
+            worst = std::max(worst, std::abs(x - r));
+            scale = std::max(scale, std::abs(r));
+          }
+          for (Eigen::Index c = 0; c < d.xc.size(); ++c)
+            worst = std::max(worst, std::abs(derivative(fa.xc_dot(c), jj) - derivative(ta.xc_dot(c), c0 + jj)));
+        }
+      }
+    };
+    double worst = 0, scale = 0, worst_narrow = 0, scale_narrow = 0;
+    compare(Fwd(), worst, scale);
+    compare(FwdNarrow(), worst_narrow, scale_narrow);
+    EXPECT_EQ(scale_narrow, scale);
+    EXPECT_LT(worst_narrow, 1e-10 * scale) << "narrow type at t = " << t_check << " s";
+    EXPECT_GT(scale, 0.0);
+    EXPECT_LT(worst, 1e-10 * scale) << "at t = " << t_check << " s";
+    ++states;
+  }
+  EXPECT_EQ(states, 4);
+}
+
+// The chunks of directions of the default path: the same sensitivities whichever chunk a
+// parameter falls in. Every parameter of the coach (two chunks) in one order and in the reverse
+// order, through the front wheels' first bump.
+TEST(Sensitivity, ForwardChunksGiveTheSameSensitivitiesInAnyOrder) {
+  const Maneuver man = coachManeuver("speed-bumps", 0.8, 1e-8);
+  const Model m = applyManeuver(loadModel(coachFile()), man);
+  const auto sel = selectParameters(m, {"all"});
+  ASSERT_GT(sel.size(), static_cast<size_t>(kForwardDirections));
+  const std::vector<int> rev(sel.rbegin(), sel.rend());
+  const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel);
+  const SensitivityResult b = simulateWithSensitivities(m, maneuverOptions(man), rev);
+  ASSERT_EQ(a.names, b.names);
+  int compared = 0;
+  for (size_t j = 0; j < sel.size(); ++j)
+    for (const char* ch : {"q.chassis.z", "qd.chassis.pitch", "vehicle.az", "tire.fl.fz"}) {
+      const auto& x = *a.find(j, ch);
+      const auto& y = *b.find(sel.size() - 1 - j, ch);
+      double worst = 0, scale = 0;
+      for (size_t k = 0; k < x.size(); ++k) {
+        worst = std::max(worst, std::abs(x[k] - y[k]));
+        scale = std::max(scale, std::abs(x[k]));
+      }
+      if (scale == 0) continue;
+      EXPECT_LT(worst, 1e-6 * scale) << ch << " d/d" << m.parameters[static_cast<size_t>(sel[j])].name;
+      ++compared;
+    }
+  EXPECT_GT(compared, 40);
 }
 
 // ADOL-C's tape (recorded, replayed by fov_forward, recorded again when a replay no longer

@@ -41,6 +41,10 @@ class BlockLU {
     if (whole || (!same && !split(a))) {
       whole_.compute(a);
       single_ = true;
+      if (static_cast<Eigen::Index>(all_.size()) != n_) {
+        all_.resize(static_cast<size_t>(n_));
+        std::iota(all_.begin(), all_.end(), Eigen::Index(0));
+      }
       return;
     }
     single_ = false;
@@ -63,6 +67,17 @@ class BlockLU {
   int blocks() const { return single_ ? (n_ > 0 ? 1 : 0) : static_cast<int>(blocks_.size()); }
   // The size of block k (0 <= k < blocks()).
   int blockSize(int k) const { return single_ ? static_cast<int>(n_) : static_cast<int>(blocks_[static_cast<size_t>(k)].rows.size()); }
+
+  // Block k's equations (rows of A) and unknowns (columns of A), for solving block by block.
+  const std::vector<Eigen::Index>& blockRows(int k) const { return single_ ? all_ : blocks_[static_cast<size_t>(k)].rows; }
+  const std::vector<Eigen::Index>& blockCols(int k) const { return single_ ? all_ : blocks_[static_cast<size_t>(k)].cols; }
+  // x_k = A_k⁻¹ r for block k: r's rows are the block's equations in blockRows order, x's rows
+  // its unknowns in blockCols order.
+  template <class Derived>
+  typename Derived::PlainObject solveBlock(int k, const Eigen::MatrixBase<Derived>& r) const {
+    if (single_) return whole_.solve(r);
+    return blocks_[static_cast<size_t>(k)].lu.solve(r);
+  }
 
   // x = A⁻¹ b for a vector or a matrix of right-hand sides.
   template <class Derived>
@@ -200,6 +215,7 @@ class BlockLU {
   std::vector<char> pattern_;  // the nonzero entries at the last split (column-major)
   Eigen::PartialPivLU<Mat> whole_;
   std::vector<Block> blocks_;
+  std::vector<Eigen::Index> all_;  // 0 … n-1: the rows and columns of the single block
   std::vector<Eigen::Index> parent_;
 };
 

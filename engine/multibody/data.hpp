@@ -86,6 +86,11 @@ struct Data {
   // Workspace of the second transformation: Rᵀ (independent × all), Rᵀ M, and the dependent
   // block's right-hand sides and solutions (kept to avoid allocation per evaluation).
   MatX<S> RtT, MRT, dep_rhs, dep_sol;
+  // The nonzero pattern of Rᵀ by coordinate: rt_rows[k] lists the independent coordinates (rows
+  // of RtT) whose column k may be nonzero: {c} for independent coordinate c, the independent
+  // coordinates its closure block involves for a dependent one, none for a driven one.
+  std::vector<std::vector<int>> rt_rows;
+  std::vector<int> block_cols;  // scratch: one block's independent coordinates
   VecX<S> Qz, kvec, Qhat, zdd_i;
   Eigen::LLT<MatX<S>> llt;
 

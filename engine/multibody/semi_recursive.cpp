@@ -1,5 +1,6 @@
 // Explicit instantiation of the semi-recursive formulation for every scalar Camber uses:
-// double (simulation), ADOL-C taping adouble and traceless adtl::adouble (sensitivities).
+// double (simulation), ADOL-C taping adouble and traceless adtl::adouble (sensitivities,
+// cross-checks), and the fixed-width forward types Fwd and FwdNarrow (the sensitivity hot path).
 #include "engine/core/adolc_eigen.hpp"
 #include "engine/multibody/semi_recursive.hxx"
 
@@ -31,5 +32,7 @@ namespace camber {
 CAMBER_INSTANTIATE_SEMI_RECURSIVE(double)
 CAMBER_INSTANTIATE_SEMI_RECURSIVE(adouble)
 CAMBER_INSTANTIATE_SEMI_RECURSIVE(adtl::adouble)
+CAMBER_INSTANTIATE_SEMI_RECURSIVE(Fwd)
+CAMBER_INSTANTIATE_SEMI_RECURSIVE(FwdNarrow)
 
 }  // namespace camber

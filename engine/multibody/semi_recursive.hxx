@@ -7,6 +7,7 @@
 
 #include "engine/core/adolc_eigen.hpp"
 #include "engine/core/errors.hpp"
+#include "engine/core/forward_ad.hpp"
 #include "engine/core/scalar.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/model/time_function.hpp"
@@ -193,13 +194,13 @@ void setDriven(Data<S>& d, double t) {
 // AD), values and derivatives are solved in double: dx = A⁻¹ (db - dA x), dA from d.phi_z.
 template <class S>
 VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
-  if constexpr (std::is_same_v<S, adtl::adouble>) {
+  if constexpr (ForwardAD<S>::is) {
     if (d.lu_value) {
       const auto& rows = d.part.rows;
       const auto& dep = d.part.dep;
       const Eigen::Index nr = b.size();
       VecX<double> bv(nr);
-      for (Eigen::Index i = 0; i < nr; ++i) bv(i) = b(i).getValue();
+      for (Eigen::Index i = 0; i < nr; ++i) bv(i) = value(b(i));
       const VecX<double> xv = transposed ? VecX<double>(d.lu_value->solveTransposed(bv)) : VecX<double>(d.lu_value->solve(bv));
       // A x (or Aᵀ x) with x passive: its derivatives are dA x.
       VecX<S> Ax(nr);
@@ -214,12 +215,14 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       }
       VecX<S> x(nr);
       for (Eigen::Index i = 0; i < nr; ++i) x(i) = xv(i);
-      VecX<double> r(nr);
-      for (size_t j = 0; j < adtl::getNumDir(); ++j) {
-        for (Eigen::Index i = 0; i < nr; ++i) r(i) = b(i).getADValue(j) - Ax(i).getADValue(j);
-        const VecX<double> dx = transposed ? VecX<double>(d.lu_value->solveTransposed(r)) : VecX<double>(d.lu_value->solve(r));
-        for (Eigen::Index i = 0; i < nr; ++i) x(i).setADValue(j, dx(i));
-      }
+      // Every direction in one solve with as many right-hand sides.
+      const int nd = ForwardAD<S>::directions();
+      MatX<double> r(nr, nd);
+      for (int j = 0; j < nd; ++j)
+        for (Eigen::Index i = 0; i < nr; ++i) r(i, j) = derivative(b(i), j) - derivative(Ax(i), j);
+      const MatX<double> dx = transposed ? MatX<double>(d.lu_value->solveTransposed(r)) : MatX<double>(d.lu_value->solve(r));
+      for (int j = 0; j < nd; ++j)
+        for (Eigen::Index i = 0; i < nr; ++i) setDerivative(x(i), j, dx(i, j));
       return x;
     }
   }
@@ -307,7 +310,7 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   // the Jacobian of the final configuration.
   constexpr bool plain = std::is_same_v<S, double>;
   int corrections_left = -1;  // AD scalars: corrections still to take after convergence
-  if constexpr (std::is_same_v<S, adtl::adouble>) {
+  if constexpr (ForwardAD<S>::is) {
     const Model& m = *d.model;
     const bool param_free = std::none_of(m.rows.begin(), m.rows.end(), [](const ConstraintRow& r) {
       return r.kind == ConstraintRow::Kind::Distance && r.length.param >= 0;
@@ -316,18 +319,19 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
       // Converged values from the double evaluation; derivatives by the implicit function
       // theorem with the double Jacobian (Φ has no explicit parameter dependence here).
       const MatX<double>& J = *d.phi_z_value;
-      VecX<double> r(nr);
-      for (size_t j = 0; j < adtl::getNumDir(); ++j) {
+      const int nd = ForwardAD<S>::directions();
+      MatX<double> r(nr, nd);
+      for (int j = 0; j < nd; ++j)
         for (Eigen::Index i = 0; i < nr; ++i) {
           const Eigen::Index row = rows[static_cast<size_t>(i)];
           double s = 0;
-          for (int k : d.part.indep) s += J(row, k) * d.z(k).getADValue(j);
-          for (int k : d.part.driven) s += J(row, k) * d.z(k).getADValue(j);
-          r(i) = s;
+          for (int k : d.part.indep) s += J(row, k) * derivative(d.z(k), j);
+          for (int k : d.part.driven) s += J(row, k) * derivative(d.z(k), j);
+          r(i, j) = s;
         }
-        const VecX<double> dz = d.lu_value->solve(r);
-        for (Eigen::Index i = 0; i < nr; ++i) d.z(dep[static_cast<size_t>(i)]).setADValue(j, -dz(i));
-      }
+      const MatX<double> dz = d.lu_value->solve(r);
+      for (int j = 0; j < nd; ++j)
+        for (Eigen::Index i = 0; i < nr; ++i) setDerivative(d.z(dep[static_cast<size_t>(i)]), j, -dz(i, j));
       positionKinematics(d);
       evaluateConstraints(d, true);
       d.newton_iterations = 0;
@@ -577,45 +581,81 @@ void solveDynamics(Data<S>& d) {
   const size_t n = m.nodes.size();
   // Second velocity transformation z' = R z'_i + k, built as Rᵀ: unit columns for the
   // independent coordinates, the dependent ones from Φ_d R_d = -Φ_i, k from the constraint bias
-  // and the driven accelerations.
+  // and the driven accelerations. Φ_d is solved block by block (BlockLU: one block per set of
+  // loops that share no dependent coordinate), each block for the independent coordinates its
+  // equations involve only: the other columns of its R_d rows are zero. The pattern (rt_rows)
+  // then drives the products below, so their cost follows the nonzeros of R (the coach's Rᵀ:
+  // 107 of 16 × 37 entries). For AD scalars every block takes every independent coordinate (an
+  // entry whose value is zero may carry a derivative).
   const auto& P = d.part;
   const Eigen::Index nz = static_cast<Eigen::Index>(n);
   const Eigen::Index ni = static_cast<Eigen::Index>(P.indep.size());
   const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
   d.RtT.setZero(ni, nz);
   d.kvec.setZero();
-  for (Eigen::Index c = 0; c < ni; ++c) d.RtT(c, P.indep[static_cast<size_t>(c)]) = S(1);
+  d.rt_rows.resize(n);
+  for (auto& r : d.rt_rows) r.clear();
+  for (Eigen::Index c = 0; c < ni; ++c) {
+    const int k = P.indep[static_cast<size_t>(c)];
+    d.RtT(c, k) = S(1);
+    d.rt_rows[static_cast<size_t>(k)].push_back(static_cast<int>(c));
+  }
   for (int k : P.driven) d.kvec(k) = d.zdd(k);
   if (nr > 0) {
-    d.dep_rhs.resize(nr, ni + 1);
-    for (Eigen::Index r = 0; r < nr; ++r) {
-      const Eigen::Index row = P.rows[static_cast<size_t>(r)];
-      for (Eigen::Index c = 0; c < ni; ++c) d.dep_rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(c)]);
-      S s = d.phi_bias(row);
-      for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
-      d.dep_rhs(r, ni) = -s;
-    }
-    d.dep_sol = d.lu_dep.solve(d.dep_rhs);
-    for (Eigen::Index r = 0; r < nr; ++r) {
-      const Eigen::Index k = P.dep[static_cast<size_t>(r)];
-      d.RtT.col(k) = d.dep_sol.row(r).head(ni).transpose();
-      d.kvec(k) = d.dep_sol(r, ni);
+    const auto& lu = d.lu_dep;
+    for (int bk = 0; bk < lu.blocks(); ++bk) {
+      const auto& brows = lu.blockRows(bk);  // positions in P.rows
+      const auto& bcols = lu.blockCols(bk);  // positions in P.dep
+      const Eigen::Index mb = static_cast<Eigen::Index>(brows.size());
+      auto& cols = d.block_cols;
+      cols.clear();
+      for (Eigen::Index c = 0; c < ni; ++c) {
+        bool used = !std::is_same_v<S, double>;
+        for (Eigen::Index r = 0; !used && r < mb; ++r)
+          used = value(d.phi_z(P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])], P.indep[static_cast<size_t>(c)])) != 0.0;
+        if (used) cols.push_back(static_cast<int>(c));
+      }
+      const Eigen::Index nc = static_cast<Eigen::Index>(cols.size());
+      d.dep_rhs.resize(mb, nc + 1);
+      for (Eigen::Index r = 0; r < mb; ++r) {
+        const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
+        for (Eigen::Index c = 0; c < nc; ++c) d.dep_rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(cols[static_cast<size_t>(c)])]);
+        S s = d.phi_bias(row);
+        for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
+        d.dep_rhs(r, nc) = -s;
+      }
+      d.dep_sol = lu.solveBlock(bk, d.dep_rhs);
+      for (Eigen::Index q = 0; q < mb; ++q) {
+        const Eigen::Index k = P.dep[static_cast<size_t>(bcols[static_cast<size_t>(q)])];
+        for (Eigen::Index c = 0; c < nc; ++c) d.RtT(cols[static_cast<size_t>(c)], k) = d.dep_sol(q, c);
+        d.kvec(k) = d.dep_sol(q, nc);
+        d.rt_rows[static_cast<size_t>(k)] = cols;
+      }
     }
   }
   // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k). Rᵀ M uses the tree sparsity of M
-  // (M_ij ≠ 0 only when one of i, j is on the other's path): O(Σ path lengths × n_i).
+  // (M_ij ≠ 0 only when one of i, j is on the other's path) and the pattern of Rᵀ.
   d.MRT.setZero(ni, nz);
   for (size_t j = 0; j < n; ++j) {
     const Eigen::Index jj = static_cast<Eigen::Index>(j);
+    const auto& rows_j = d.rt_rows[j];
     for (int i : m.nodes[j].path) {
       const S& mij = d.Mz(i, jj);
-      d.MRT.col(jj) += mij * d.RtT.col(i);
-      if (i != static_cast<int>(j)) d.MRT.col(i) += mij * d.RtT.col(jj);
+      for (int c : d.rt_rows[static_cast<size_t>(i)]) d.MRT(c, jj) += mij * d.RtT(c, i);
+      if (i != static_cast<int>(j))
+        for (int c : rows_j) d.MRT(c, i) += mij * d.RtT(c, jj);
     }
   }
-  d.Mhat.noalias() = d.MRT * d.RtT.transpose();
-  d.Qhat.noalias() = d.RtT * d.Qz;
-  d.Qhat.noalias() -= d.MRT * d.kvec;
+  d.Mhat.setZero(ni, ni);
+  d.Qhat.setZero(ni);
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Index kk = static_cast<Eigen::Index>(k);
+    for (int c : d.rt_rows[k]) {
+      d.Mhat.col(c) += d.RtT(c, kk) * d.MRT.col(kk);
+      d.Qhat(c) += d.RtT(c, kk) * d.Qz(kk);
+    }
+    if (!std::is_same_v<S, double> || value(d.kvec(kk)) != 0.0) d.Qhat -= d.MRT.col(kk) * d.kvec(kk);
+  }
   d.Rt = d.RtT.transpose();
   d.llt.compute(d.Mhat);
   if (d.llt.info() != Eigen::Success)
@@ -623,8 +663,12 @@ void solveDynamics(Data<S>& d) {
                               "without mass on an independent coordinate, or a singular "
                               "coordinate partition)");
   d.zdd_i = d.llt.solve(d.Qhat);
-  d.zdd.noalias() = d.Rt * d.zdd_i;
-  d.zdd += d.kvec;
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Index kk = static_cast<Eigen::Index>(k);
+    S a = d.kvec(kk);
+    for (int c : d.rt_rows[k]) a += d.RtT(c, kk) * d.zdd_i(c);
+    d.zdd(kk) = a;
+  }
 }
 
 template <class S>

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "engine/core/adolc_eigen.hpp"
+#include "engine/core/forward_ad.hpp"
 
 #include <Eigen/LU>
 #include "engine/core/errors.hpp"
@@ -27,14 +28,24 @@ void setDirections(size_t n) {
 
 using AD = adtl::adouble;
 
-// The multibody ODE with its sensitivity right-hand side from ADOL-C (traceless vector mode,
-// one direction per parameter).
+// A forward-mode workspace: the model data in scalar A and the seeded independent state.
+template <class A>
+struct Workspace {
+  explicit Workspace(const Model& m) : a(m) {}
+  Data<A> a;
+  std::vector<A> zi, zdi;
+};
+
+// The multibody ODE with its sensitivity right-hand side by forward-mode AD of the same model
+// code: Eigen's fixed-width AutoDiffScalar (forward_ad.hpp) on the default path, in chunks of
+// directions (chunks()); ADOL-C's traceless vector mode (one direction per parameter)
+// for FullAD, and ADOL-C tapes for Tape.
 class SensitivityOde : public MultibodyOde {
  public:
   SensitivityOde(Data<double>& d, SolverOptions so, std::vector<int> params, SensitivityMethod method,
                  SensitivityResult& out)
-      : MultibodyOde(d, so), d_(d), params_(std::move(params)), a_(*d.model), method_(method), out_(out),
-        tape_(*d.model, params_, 7) {}
+      : MultibodyOde(d, so), d_(d), params_(std::move(params)), ad_(*d.model), fwd_(*d.model), narrow_(*d.model), method_(method),
+        out_(out), tape_(*d.model, params_, 7) {}
   ~SensitivityOde() override {
     out_.tapes = tape_.tapes();
     out_.tape_replays = tape_.replays();
@@ -54,46 +65,43 @@ class SensitivityOde : public MultibodyOde {
   }
 
   // Directional derivatives of ẏ = f(t, y; b): out_j = (∂f/∂y) s_j (+ ∂f/∂b_j when
-  // seed_params), for the first `ns` directions (at most the run's number of parameters).
+  // seed_params, direction j then belonging to parameter j), for the first `ns` directions
+  // (at most the run's number of parameters when seed_params).
   void directional(double t, const double* y, const double* const* s, bool seed_params, double* const* sdot,
                    int ns) {
-    const size_t ni = d_.part.indep.size();
     if (method_ == SensitivityMethod::FullAD) {
       kinematics(t, y);  // converged dependent coordinates of the double model at (t, y)
-      seed(s, seed_params);
-      a_.lu_value = nullptr;
-      a_.phi_z_value = nullptr;
-      evaluateMotion(a_, t, zi_.data(), zdi_.data());
-    } else {
-      evaluate(t, y);  // double: z̈_i and the Cholesky factor of M̂ at (t, y)
-      seed(s, seed_params);
-      implicitDynamics(t, ns);
+      seed(ad_, s, seed_params, 0, ns);
+      ad_.a.lu_value = nullptr;
+      ad_.a.phi_z_value = nullptr;
+      evaluateMotion(ad_.a, t, ad_.zi.data(), ad_.zdi.data());
+      extract(ad_.a, s, sdot, 0, ns);
+      return;
     }
-    for (int j = 0; j < ns; ++j) {
-      for (size_t i = 0; i < ni; ++i) {
-        sdot[j][i] = s[j][ni + i];
-        sdot[j][ni + i] = a_.zdd_i(static_cast<Eigen::Index>(i)).getADValue(static_cast<size_t>(j));
-      }
-      for (Eigen::Index c = 0; c < a_.xc.size(); ++c)
-        sdot[j][2 * ni + static_cast<size_t>(c)] = a_.xc_dot(c).getADValue(static_cast<size_t>(j));
-    }
+    evaluate(t, y);  // double: z̈_i and the Cholesky factor of M̂ at (t, y)
+    chunks(ns, [&](auto& w, int c0, int cols) {
+      seed(w, s, seed_params, c0, cols);
+      implicitDynamics(w, t, cols);
+      extract(w.a, s, sdot, c0, cols);
+    });
   }
 
-  // ∂f/∂y for the Newton matrix, from the same ADOL-C evaluation as the sensitivity right-hand
-  // side: unit seeds on the state, as many columns per evaluation as there are directions.
+  // ∂f/∂y for the Newton matrix, from the same AD evaluation as the sensitivity right-hand
+  // side: unit seeds on the state (the wide type's chunks: the state has more than 4 components).
   bool providesJacobian() const override { return true; }
   void jacobian(double t, const double* y, double* jac) override {
-    const size_t n = static_cast<size_t>(size()), nd = params_.size();
-    seeds_.assign(nd, std::vector<double>(n, 0.0));
-    cols_.assign(nd, std::vector<double>(n, 0.0));
+    const size_t n = static_cast<size_t>(size());
+    const size_t chunk = method_ == SensitivityMethod::FullAD ? params_.size() : n;  // FullAD: ADOL-C's directions
+    seeds_.assign(chunk, std::vector<double>(n, 0.0));
+    cols_.assign(chunk, std::vector<double>(n, 0.0));
     std::vector<const double*> sp;
     std::vector<double*> op;
-    for (size_t j = 0; j < nd; ++j) {
+    for (size_t j = 0; j < chunk; ++j) {
       sp.push_back(seeds_[j].data());
       op.push_back(cols_[j].data());
     }
-    for (size_t c0 = 0; c0 < n; c0 += nd) {
-      const size_t cols = std::min(nd, n - c0);
+    for (size_t c0 = 0; c0 < n; c0 += chunk) {
+      const size_t cols = std::min(chunk, n - c0);
       for (size_t c = 0; c < cols; ++c) {
         std::fill(seeds_[c].begin(), seeds_[c].end(), 0.0);
         seeds_[c][c0 + c] = 1.0;
@@ -112,109 +120,153 @@ class SensitivityOde : public MultibodyOde {
                                std::vector<std::vector<double>>& dz, std::vector<std::vector<double>>& dzd) {
     std::vector<const double*> ptr;
     for (const auto& v : s) ptr.push_back(v.data());
-    seed(ptr.data(), true);
-    positionVelocityStages(t);
-    const size_t ns = params_.size(), nq = static_cast<size_t>(a_.z.size());
-    dz.assign(ns, std::vector<double>(nq));
-    dzd.assign(ns, std::vector<double>(nq));
-    for (size_t j = 0; j < ns; ++j)
-      for (size_t k = 0; k < nq; ++k) {
-        dz[j][k] = a_.z(static_cast<Eigen::Index>(k)).getADValue(j);
-        dzd[j][k] = a_.zd(static_cast<Eigen::Index>(k)).getADValue(j);
-      }
+    const int ns = static_cast<int>(params_.size());
+    const size_t nq = static_cast<size_t>(d_.z.size());
+    dz.assign(static_cast<size_t>(ns), std::vector<double>(nq));
+    dzd.assign(static_cast<size_t>(ns), std::vector<double>(nq));
+    chunks(ns, [&](auto& w, int c0, int cols) {
+      seed(w, ptr.data(), true, c0, cols);
+      positionVelocityStages(w, t);
+      for (int jj = 0; jj < cols; ++jj)
+        for (size_t k = 0; k < nq; ++k) {
+          dz[static_cast<size_t>(c0 + jj)][k] = derivative(w.a.z(static_cast<Eigen::Index>(k)), jj);
+          dzd[static_cast<size_t>(c0 + jj)][k] = derivative(w.a.zd(static_cast<Eigen::Index>(k)), jj);
+        }
+    });
   }
 
   // The partition of `d` changed: a tape recorded on the old one is of no further use.
   void partitionChanged() { tape_.invalidate(); }
 
-  // Full AD evaluation at an output: the state of `d` (already evaluated) and sensitivities s.
-  const Data<AD>& evaluateAt(double t, const std::vector<std::vector<double>>& s) {
+  // Full AD evaluation at an output: the state of `d` (already evaluated) and sensitivities s;
+  // visit(data, c0, cols) for each chunk of directions, direction jj of `data` belonging to
+  // parameter c0 + jj.
+  template <class Visit>
+  void evaluateAt(double t, const std::vector<std::vector<double>>& s, Visit&& visit) {
     std::vector<const double*> ptr;
     for (const auto& v : s) ptr.push_back(v.data());
-    seed(ptr.data(), true);
+    const int ns = static_cast<int>(params_.size());
     if (method_ == SensitivityMethod::FullAD) {
-      a_.lu_value = nullptr;
-      a_.phi_z_value = nullptr;
-      evaluateMotion(a_, t, zi_.data(), zdi_.data());
-    } else implicitDynamics(t, static_cast<int>(params_.size()));
-    return a_;
-  }
-
-  // The AD position and velocity stages at the seeded independent state (zi_, zdi_): the
-  // dependent coordinates and rates with their derivatives, every solve with Φ_d in double.
-  void positionVelocityStages(double t) {
-    a_.lu_value = &d_.lu_dep;
-    a_.phi_z_value = &d_.phi_z;
-    const auto& ind = d_.part.indep;
-    for (size_t i = 0; i < ind.size(); ++i) {
-      a_.z(ind[i]) = zi_[i];
-      a_.zd(ind[i]) = zdi_[i];
+      seed(ad_, ptr.data(), true, 0, ns);
+      ad_.a.lu_value = nullptr;
+      ad_.a.phi_z_value = nullptr;
+      evaluateMotion(ad_.a, t, ad_.zi.data(), ad_.zdi.data());
+      visit(ad_.a, 0, ns);
+      return;
     }
-    solvePosition(a_, t);
-    solveVelocity(a_);
+    chunks(ns, [&](auto& w, int c0, int cols) {
+      seed(w, ptr.data(), true, c0, cols);
+      implicitDynamics(w, t, cols);
+      visit(w.a, c0, cols);
+    });
   }
 
  private:
-  // Position, velocity and force stages in AD; accelerations by the implicit function theorem
-  // on Maggi's equations: G(z̈_i, y, b) = Rᵀ (M z̈ - Q) = 0, so dz̈_i = -M̂⁻¹ dG with M̂ = Rᵀ M R
-  // factorized by the double evaluation at the same state and dG from ADOL-C at the double
-  // z̈_i (maggiResidual: recursive inverse dynamics, no dense AD linear algebra). The
-  // dependent accelerations' derivatives then follow from the acceleration constraints.
-  void implicitDynamics(double t, int ns) {
-    positionVelocityStages(t);
-    const auto& ind = d_.part.indep;
-    biasAccelerations(a_);
-    computeForces(a_);
-    const Eigen::Index ni = static_cast<Eigen::Index>(ind.size());
-    VecX<AD> zdd_i(ni);
-    for (Eigen::Index i = 0; i < ni; ++i) zdd_i(i) = d_.zdd_i(i);
-    accelerationsFrom(a_, zdd_i);
-    const VecX<AD> G = maggiResidual(a_);
-    VecX<double> g(ni);
-    for (int j = 0; j < ns; ++j) {
-      for (Eigen::Index i = 0; i < ni; ++i) g(i) = G(i).getADValue(static_cast<size_t>(j));
-      const VecX<double> dz = -d_.llt.solve(g);
-      for (Eigen::Index i = 0; i < ni; ++i) zdd_i(i).setADValue(static_cast<size_t>(j), dz(i));
+  // f(workspace, c0, cols) for each chunk of the first ns directions: the narrow type for at
+  // most kForwardDirectionsNarrow of them, else chunks of the wide one.
+  template <class F>
+  void chunks(int ns, F&& f) {
+    if (ns <= kForwardDirectionsNarrow) {
+      f(narrow_, 0, ns);
+      return;
     }
-    accelerationsFrom(a_, zdd_i);
+    for (int c0 = 0; c0 < ns; c0 += kForwardDirections) f(fwd_, c0, std::min(kForwardDirections, ns - c0));
   }
 
-  // Copy the double state into the AD workspace and seed: direction j carries s_j on the
-  // independent states and the unit vector of parameter j.
-  void seed(const double* const* s, bool seed_params) {
-    const size_t ni = d_.part.indep.size(), ns = params_.size();
-    a_.part = d_.part;
-    for (Eigen::Index k = 0; k < d_.z.size(); ++k) {
-      a_.z(k) = d_.z(k);
-      a_.zd(k) = d_.zd(k);
+  // The AD position and velocity stages at the seeded independent state (w.zi, w.zdi): the
+  // dependent coordinates and rates with their derivatives, every solve with Φ_d in double.
+  template <class A>
+  void positionVelocityStages(Workspace<A>& w, double t) {
+    Data<A>& a = w.a;
+    a.lu_value = &d_.lu_dep;
+    a.phi_z_value = &d_.phi_z;
+    const auto& ind = d_.part.indep;
+    for (size_t i = 0; i < ind.size(); ++i) {
+      a.z(ind[i]) = w.zi[i];
+      a.zd(ind[i]) = w.zdi[i];
     }
-    zi_.assign(ni, AD(0.0));
-    zdi_.assign(ni, AD(0.0));
+    solvePosition(a, t);
+    solveVelocity(a);
+  }
+
+  // Position, velocity and force stages in AD; accelerations by the implicit function theorem
+  // on Maggi's equations: G(z̈_i, y, b) = Rᵀ (M z̈ - Q) = 0, so dz̈_i = -M̂⁻¹ dG with M̂ = Rᵀ M R
+  // factorized by the double evaluation at the same state and dG from AD at the double z̈_i
+  // (maggiResidual: recursive inverse dynamics, no dense AD linear algebra). The dependent
+  // accelerations' derivatives then follow from the acceleration constraints.
+  template <class A>
+  void implicitDynamics(Workspace<A>& w, double t, int cols) {
+    positionVelocityStages(w, t);
+    Data<A>& a = w.a;
+    biasAccelerations(a);
+    computeForces(a);
+    const Eigen::Index ni = static_cast<Eigen::Index>(d_.part.indep.size());
+    VecX<A> zdd_i(ni);
+    for (Eigen::Index i = 0; i < ni; ++i) zdd_i(i) = d_.zdd_i(i);
+    accelerationsFrom(a, zdd_i);
+    const VecX<A> G = maggiResidual(a);
+    MatX<double> g(ni, cols);
+    for (int j = 0; j < cols; ++j)
+      for (Eigen::Index i = 0; i < ni; ++i) g(i, j) = derivative(G(i), j);
+    const MatX<double> dz = -d_.llt.solve(g);
+    for (int j = 0; j < cols; ++j)
+      for (Eigen::Index i = 0; i < ni; ++i) setDerivative(zdd_i(i), j, dz(i, j));
+    accelerationsFrom(a, zdd_i);
+  }
+
+  // sdot[c0 + jj] = [s(ż part); dz̈_i; dẋ_c] from direction jj of `a`.
+  template <class A>
+  void extract(const Data<A>& a, const double* const* s, double* const* sdot, int c0, int cols) const {
+    const size_t ni = d_.part.indep.size();
+    for (int jj = 0; jj < cols; ++jj) {
+      const size_t j = static_cast<size_t>(c0 + jj);
+      for (size_t i = 0; i < ni; ++i) {
+        sdot[j][i] = s[j][ni + i];
+        sdot[j][ni + i] = derivative(a.zdd_i(static_cast<Eigen::Index>(i)), jj);
+      }
+      for (Eigen::Index c = 0; c < a.xc.size(); ++c)
+        sdot[j][2 * ni + static_cast<size_t>(c)] = derivative(a.xc_dot(c), jj);
+    }
+  }
+
+  // Copy the double state into the AD workspace and seed directions jj < cols: direction jj
+  // carries s[c0 + jj] on the independent states and, with seed_params, the unit vector of
+  // parameter c0 + jj. Further directions of a fixed-width type stay zero.
+  template <class A>
+  void seed(Workspace<A>& w, const double* const* s, bool seed_params, int c0, int cols) {
+    const size_t ni = d_.part.indep.size();
+    Data<A>& a = w.a;
+    a.part = d_.part;
+    for (Eigen::Index k = 0; k < d_.z.size(); ++k) {
+      a.z(k) = d_.z(k);
+      a.zd(k) = d_.zd(k);
+    }
+    w.zi.assign(ni, A(0.0));
+    w.zdi.assign(ni, A(0.0));
     for (size_t i = 0; i < ni; ++i) {
-      zi_[i] = d_.z(d_.part.indep[i]);
-      zdi_[i] = d_.zd(d_.part.indep[i]);
-      for (size_t j = 0; j < ns; ++j) {
-        zi_[i].setADValue(j, s[j][i]);
-        zdi_[i].setADValue(j, s[j][ni + i]);
+      w.zi[i] = d_.z(d_.part.indep[i]);
+      w.zdi[i] = d_.zd(d_.part.indep[i]);
+      for (int jj = 0; jj < cols; ++jj) {
+        setDerivative(w.zi[i], jj, s[c0 + jj][i]);
+        setDerivative(w.zdi[i], jj, s[c0 + jj][ni + i]);
       }
     }
     for (Eigen::Index c = 0; c < d_.xc.size(); ++c) {
-      a_.xc(c) = d_.xc(c);
-      for (size_t j = 0; j < ns; ++j) a_.xc(c).setADValue(j, s[j][2 * ni + static_cast<size_t>(c)]);
+      a.xc(c) = d_.xc(c);
+      for (int jj = 0; jj < cols; ++jj) setDerivative(a.xc(c), jj, s[c0 + jj][2 * ni + static_cast<size_t>(c)]);
     }
-    for (size_t p = 0; p < a_.params.size(); ++p) {
-      a_.params[p] = d_.params[p];
-      for (size_t j = 0; j < ns; ++j)
-        a_.params[p].setADValue(j, seed_params && params_[j] == static_cast<int>(p) ? 1.0 : 0.0);
-    }
-    resolveConstants(a_);
+    for (size_t p = 0; p < a.params.size(); ++p) a.params[p] = d_.params[p];
+    if (seed_params)
+      for (int jj = 0; jj < cols; ++jj) setDerivative(a.params[static_cast<size_t>(params_[static_cast<size_t>(c0 + jj)])], jj, 1.0);
+    resolveConstants(a);
   }
 
   Data<double>& d_;
   std::vector<int> params_;
-  Data<AD> a_;
+  Workspace<AD> ad_;
+  Workspace<Fwd> fwd_;
+  Workspace<FwdNarrow> narrow_;
   SensitivityMethod method_;
-  std::vector<AD> zi_, zdi_;
   std::vector<std::vector<double>> seeds_, cols_;
   SensitivityResult& out_;
   TapedRhs tape_;
@@ -254,8 +306,7 @@ class SensitivityHooks : public SimulationHooks {
     if (t == cv.time() && first_) s = s0_;
     else cv.interpolateSensitivities(t, s);
     first_ = false;
-    const Data<AD>& a = ode_->evaluateAt(t, s);
-    record(a);
+    ode_->evaluateAt(t, s, [&](const auto& a, int c0, int cols) { record(a, c0, cols); });
   }
 
   // A re-partition at t. Before it: the sensitivities of every coordinate and rate at t, from
@@ -342,21 +393,23 @@ class SensitivityHooks : public SimulationHooks {
         s0_[j][static_cast<size_t>(lay.unknowns[static_cast<size_t>(c)])] = du(c, static_cast<Eigen::Index>(j));
   }
 
-  // Appends every channel's derivatives to out_. Channel names and units are built on the first
-  // output only (`name` is a string or a callable returning one).
-  void record(const Data<AD>& a) {
+  // Appends every channel's derivatives along directions jj < cols of `a` (parameters c0 + jj)
+  // to out_. Channel names and units are built on the first output only (`name` is a string or a
+  // callable returning one).
+  template <class A>
+  void record(const Data<A>& a, int c0, int cols) {
     const size_t ns = params_.size();
     const bool first = out_.names.empty();
     if (first) out_.values.assign(ns, {});
     size_t c = 0;
-    auto add = [&](auto&& name, const char* unit, const AD& x) {
+    auto add = [&](auto&& name, const char* unit, const A& x) {
       if (first) {
         if constexpr (std::is_invocable_v<decltype(name)>) out_.names.push_back(name());
         else out_.names.emplace_back(name);
         out_.units.emplace_back(unit);
         for (size_t j = 0; j < ns; ++j) out_.values[j].emplace_back();
       }
-      for (size_t j = 0; j < ns; ++j) out_.values[j][c].push_back(x.getADValue(j));
+      for (int jj = 0; jj < cols; ++jj) out_.values[static_cast<size_t>(c0 + jj)][c].push_back(derivative(x, jj));
       ++c;
     };
     for (int k = 0; k < m_.nq(); ++k) {

@@ -1,10 +1,12 @@
 #pragma once
 // State sensitivities by the direct differentiation method (paper section 3): the sensitivity
 // equations ṡ_j = (∂f/∂y) s_j + ∂f/∂b_j, for all chosen parameters b_j at once, are integrated
-// with the states by CVODES; their right-hand side comes from ADOL-C's traceless vector forward
-// mode differentiating the same templated model code (paper eqs. 6-9). No hand-written
-// derivative of the physics. Dependent coordinates' sensitivities follow from the position
-// problem (one Newton correction in AD: dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b)).
+// with the states by CVODES; their right-hand side comes from forward-mode AD of the same
+// templated model code (paper eqs. 6-9): Eigen's fixed-width AutoDiffScalar (camber::Fwd,
+// forward_ad.hpp) in chunks of kForwardDirections directions on the default path, ADOL-C's
+// traceless vector mode and its tapes for the cross-checks. No hand-written derivative of the
+// physics. Dependent coordinates' sensitivities follow from the position problem (one Newton
+// correction in AD: dz_d = -Φ_d⁻¹ (Φ_i dz_i + Φ_b)).
 #include <string>
 #include <vector>
 
@@ -31,17 +33,18 @@ struct SensitivityResult {
   const std::vector<double>* find(size_t param_pos, const std::string& channel) const;
 };
 
-// How the sensitivity right-hand side differentiates the dynamics stage. Both use ADOL-C's
-// traceless vector mode on the same templated model code for positions, velocities and forces.
-//   ImplicitDynamics (default): z̈_i's derivatives from the implicit function theorem on Maggi's
-//     equations, dz̈_i = -M̂⁻¹ dG with G = Rᵀ (M z̈ - Q) differentiated by ADOL-C at the double
-//     z̈_i (no dense linear algebra in AD scalars; M̂'s factor reused from the double run).
-//   FullAD: ADOL-C through the whole evaluation, mass matrix and Cholesky solve included (for
-//     cross-checks; several times slower).
+// How the sensitivity right-hand side is differentiated.
+//   ImplicitDynamics (default): positions, velocities and forces in the fixed-width forward type
+//     (Fwd), z̈_i's derivatives from the implicit function theorem on Maggi's equations,
+//     dz̈_i = -M̂⁻¹ dG with G = Rᵀ (M z̈ - Q) differentiated at the double z̈_i (no dense linear
+//     algebra in AD scalars; M̂'s factor reused from the double run).
+//   FullAD: ADOL-C's traceless vector mode (adtl::adouble, one direction per parameter) through
+//     the whole evaluation, mass matrix and Cholesky solve included (for cross-checks; several
+//     times slower).
 //   Tape: the sensitivity right-hand side from ADOL-C tapes of the whole evaluation replayed in
 //     vector forward mode (fov_forward), recorded again whenever a branch changed (taped_rhs.hpp);
-//     the Newton Jacobian and the channel derivatives at the outputs come from the traceless
-//     ImplicitDynamics evaluation. For cross-checks: measured slower than traceless.
+//     the Newton Jacobian and the channel derivatives at the outputs come from the
+//     ImplicitDynamics evaluation. For cross-checks: measured slower than the default.
 enum class SensitivityMethod { ImplicitDynamics, FullAD, Tape };
 
 // Parameter indices from names: empty or "design": the design parameters (those not marked

@@ -10,3 +10,5 @@ endforeach()
 # process/coach/*: the whole `camber simulate` process, as a user runs it.
 target_compile_definitions(bench_vehicle PRIVATE CAMBER_EXECUTABLE="$<TARGET_FILE:camber>")
 add_dependencies(bench_vehicle camber)
+target_compile_definitions(bench_speed_table PRIVATE CAMBER_EXECUTABLE="$<TARGET_FILE:camber>")
+add_dependencies(bench_speed_table camber)

@@ -3,10 +3,18 @@
 // and the stage-by-stage breakdown of one right-hand-side evaluation.
 #include <benchmark/benchmark.h>
 
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "engine/forces/force_elements.hpp"
@@ -14,6 +22,27 @@
 #include "engine/multibody/semi_recursive.hpp"
 
 namespace camber::bench {
+
+// One process (args[0] the executable), its standard output discarded; returns its CPU time [s]
+// (user + system, from wait4). Throws when it cannot start or does not exit with 0.
+inline double processCpuSeconds(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) throw std::runtime_error("cannot start " + args[0]);
+  int status = 0;
+  rusage u{};
+  if (wait4(pid, &status, 0, &u) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(args[0] + " " + (args.size() > 1 ? args[1] : std::string()) + " failed");
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
 
 // Supplement to rhs/: the mean cost of the RHS evaluations that CVODES really makes while it
 // integrates the model's reference run (the integration loop of camber::simulate without the

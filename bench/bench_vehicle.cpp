@@ -77,26 +77,6 @@ void benchSim(benchmark::State& state, const Case* c) {
   state.counters["jac_evals"] = static_cast<double>(res.stats.jac_evals);
 }
 
-// One `camber simulate` process; returns its CPU time [s] (user + system).
-double runProcess(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + args[0]);
-  int status = 0;
-  rusage u{};
-  if (wait4(pid, &status, 0, &u) != pid || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(args[0] + " simulate failed");
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
 void benchProcess(benchmark::State& state, const Case* c) {
   const std::string root = CAMBER_SOURCE_DIR;
   const std::filesystem::path out = std::filesystem::temp_directory_path() / ("camber-bench-" + std::to_string(getpid()) + ".csv");
@@ -105,7 +85,7 @@ void benchProcess(benchmark::State& state, const Case* c) {
   double best = 1e300, total = 0;
   try {
     for (auto _ : state) {
-      const double cpu = runProcess(args);
+      const double cpu = camber::bench::processCpuSeconds(args);
       best = std::min(best, cpu);
       total += cpu;
     }

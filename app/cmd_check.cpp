@@ -54,6 +54,13 @@ void registerCheck(CLI::App& app) {
     std::printf("driven coordinates: %d\n", info.driven);
     for (const Driver& dr : m.drivers) std::printf("  %s\n", m.coordName(dr.coord).c_str());
     std::printf("force elements: %zu\n", m.forces.size());
+    if (!m.points.empty()) {
+      std::printf("measuring points: %zu\n", m.points.size());
+      for (const MeasuringPoint& p : m.points)
+        std::printf("  %-24s on %-16s at (%.4f, %.4f, %.4f) m%s%s\n", p.name.c_str(),
+                    m.bodies[static_cast<size_t>(p.body)].name.c_str(), p.position.x(), p.position.y(), p.position.z(),
+                    p.at_cg ? "  (the model's centre of mass at reference)" : "", p.accelerometer ? "  accelerometer" : "");
+    }
     std::printf("parameters: %zu\n", m.parameters.size());
     for (const Parameter& p : m.parameters)
       std::printf("  %-24s %12.6g %-8s %s\n", p.name.c_str(), p.value, p.unit.c_str(), p.description.c_str());

@@ -43,6 +43,36 @@ TEST(ModelLoader, ValidModelLoads) {
   EXPECT_EQ(m.bodies[0].mass.param, 0);
 }
 
+// Measuring points: a pendulum's bob centre and a point 1 m further out; "cg" is the model's
+// centre of mass; bad members name their JSON pointer.
+TEST(ModelLoader, MeasuringPoints) {
+  json d = pendulum();
+  d["points"] = json::parse(R"([{"name": "tip", "body": "bob", "position": [2, 0, 0], "accelerometer": true},
+                                {"name": "centre", "body": "bob", "position": "cg"}])");
+  const Model m = buildModel(d, "model.json");
+  ASSERT_EQ(m.points.size(), 2u);
+  EXPECT_EQ(m.points[0].name, "tip");
+  EXPECT_TRUE(m.points[0].accelerometer);
+  EXPECT_FALSE(m.points[0].at_cg);
+  EXPECT_TRUE(m.points[1].at_cg);
+  EXPECT_DOUBLE_EQ(m.points[1].position.x(), 1.0);
+  json bad = d;
+  bad["points"][1]["position"] = "centre";
+  expectError(bad, {"/points/1/position", "\"cg\""});
+  bad = d;
+  bad["points"][0]["body"] = "ground";
+  expectError(bad, {"/points/0/body", "not with ground"});
+  bad = d;
+  bad["points"][1]["name"] = "tip";
+  expectError(bad, {"/points/1/name", "duplicate point name"});
+  bad = d;
+  bad["points"][0]["position"] = json::array({1, 2});
+  expectError(bad, {"/points/0/position"});
+  bad = d;
+  bad["points"][0]["mass"] = 1;
+  expectError(bad, {"/points/0/mass", "unknown member"});
+}
+
 TEST(ModelLoader, UnknownKey) {
   json d = pendulum();
   d["bodies"][0]["colour"] = "red";

@@ -185,6 +185,14 @@ TEST(Sensitivity, CoachStepSteerLateralAccelerationMatchesFiniteDifferences) {
   coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"vehicle.ay"}, 3e-3, 1e-4);
 }
 
+// Measuring points and whole-vehicle channels take the same AD path (vehicle_channels.hpp):
+// the sprung mass's roll, the driver's lateral acceleration, the CG's, a rear seat's height.
+TEST(Sensitivity, CoachMeasuringPointsMatchFiniteDifferences) {
+  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f",
+                                {"vehicle.sprung.roll", "point.driver_seat.ay", "vehicle.cg.ay", "point.rear_passenger.z"},
+                                3e-3, 1e-4);
+}
+
 }  // namespace
 }  // namespace camber
 

@@ -511,7 +511,20 @@ doc = {
                            {"joint": "chassis", "coordinate": "yaw"}, {"joint": "spin_fl"}, {"joint": "spin_fr"},
                            {"joint": "spin_rl"}, {"joint": "spin_rr"}],
                 "spin": [{"joint": "spin_fl"}, {"joint": "spin_fr"}, {"joint": "spin_rl"}, {"joint": "spin_rr"}],
-                "description": "bodywork = front half (its motion is reported); cyclic = coordinates free in steady running"},
+                "sprung": ["body_front", "body_rear"],
+                "description": "bodywork = front half (its motion is reported); cyclic = coordinates free in steady running; sprung = the two halves (vehicle.sprung.roll|pitch)"},
+    # Measuring points (docs/coach.md, "Measuring points"): positions of a 12 m high-decker coach
+    # (bodywork from x = 2.7 m to -9.3 m), estimates; the driver sits on the left (y > 0).
+    "points": [
+        {"name": "cg", "body": "body_rear", "position": "cg", "accelerometer": True,
+         "description": "the whole vehicle's centre of mass at the reference configuration (computed from the bodies), fixed to the rear half, where it lies; an accelerometer there reads specific force in body_rear's axes"},
+        {"name": "driver_seat", "body": "body_front", "position": [2.0, 0.65, 1.55],
+         "description": "driver's seat H-point (estimate): 0.7 m behind the front end, 2.0 m ahead of the front axle, left of the centre line, 1.55 m above the road (driver floor about 1.0 m)"},
+        {"name": "front_passenger", "body": "body_front", "position": [1.2, -0.75, 2.25],
+         "description": "first passenger row, right window seat, H-point (estimate): passenger floor about 1.8 m above the road on a high-decker"},
+        {"name": "rear_passenger", "body": "body_rear", "position": [-8.3, 0.75, 2.25],
+         "description": "last passenger row, left window seat, H-point (estimate): 2.2 m behind the rear axle, 1.0 m ahead of the rear end"},
+    ],
     "run": {"t_end": 2.0, "dt_out": 0.01, "rtol": 1e-6, "atol": 1e-8},
 }
 

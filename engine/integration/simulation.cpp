@@ -196,6 +196,7 @@ void ChannelRecorder::visit(const Data<double>& d, Add&& add) const {
     auto named = [&](const std::string& name, const char* u, double v) { add([&] { return name; }, u, v); };
     vehicleChannels(m, d, named);
   }
+  pointChannels(m, d, add);
   const double T = kineticEnergy(d), V = potentialEnergy(d);
   add([] { return std::string("energy.kinetic"); }, "J", T);
   add([] { return std::string("energy.potential"); }, "J", V);

@@ -2,6 +2,7 @@
 
 #include "engine/io/atomic_file.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <Eigen/Eigenvalues>
 #include <filesystem>
@@ -153,7 +154,7 @@ class Builder {
 
   Model build(const std::map<std::string, double>& overrides) {
     root_.allowKeys({"name", "description", "gravity", "parameters", "bodies", "joints",
-                     "constraints", "drivers", "forces", "units", "run", "road", "controllers", "vehicle"});
+                     "constraints", "drivers", "forces", "units", "run", "road", "controllers", "vehicle", "points"});
     if (root_.has("run")) root_["run"].allowKeys({"t_end", "study_t_end", "dt_out", "rtol", "atol", "description"});
     if (root_.has("units") && root_["units"].string() != "SI")
       root_["units"].fail("only \"SI\" units are supported (m, kg, s, N, rad)");
@@ -171,6 +172,7 @@ class Builder {
     if (root_.has("controllers")) controllers();
     if (root_.has("forces")) forces();
     if (root_.has("vehicle")) vehicle();
+    if (root_.has("points")) points();
     for (size_t c = 0; c < m_.controllers.size(); ++c)
       if (m_.controllers[c].outputs.empty())
         throw InputError(m_.file, "/controllers/" + std::to_string(c),
@@ -693,7 +695,7 @@ class Builder {
 
   void vehicle() {
     const JsonIn v = root_["vehicle"];
-    v.allowKeys({"bodywork", "steering", "cyclic", "spin", "description"});
+    v.allowKeys({"bodywork", "steering", "cyclic", "spin", "sprung", "description"});
     m_.vehicle.present = true;
     m_.vehicle.bodywork = bodyRef(v["bodywork"]);
     if (m_.vehicle.bodywork < 0) v["bodywork"].fail("the bodywork cannot be ground");
@@ -709,6 +711,57 @@ class Builder {
     };
     list("cyclic", m_.vehicle.cyclic);
     list("spin", m_.vehicle.spin);
+    if (v.has("sprung")) {
+      const JsonIn l = v["sprung"];
+      l.requireArray();
+      if (l.size() == 0) l.fail("expected at least one body (the pieces of the sprung mass)");
+      for (size_t i = 0; i < l.size(); ++i) {
+        const int b = bodyRef(l.at(i));
+        if (b < 0) l.at(i).fail("ground cannot be part of the sprung mass");
+        if (std::find(m_.vehicle.sprung.begin(), m_.vehicle.sprung.end(), b) != m_.vehicle.sprung.end())
+          l.at(i).fail("body \"" + l.at(i).string() + "\" is listed twice");
+        m_.vehicle.sprung.push_back(b);
+      }
+    } else {
+      m_.vehicle.sprung = {m_.vehicle.bodywork};
+    }
+  }
+
+  // Measuring points: {"name", "body", "position": [x, y, z] (reference configuration, ground
+  // axes, m) or "cg" (the whole model's centre of mass at reference), "accelerometer"}.
+  void points() {
+    const JsonIn ps = root_["points"];
+    ps.requireArray();
+    std::set<std::string> names;
+    for (size_t i = 0; i < ps.size(); ++i) {
+      const JsonIn p = ps.at(i);
+      p.allowKeys({"name", "body", "position", "accelerometer", "description"});
+      MeasuringPoint mp;
+      mp.name = p["name"].string();
+      checkName(p["name"], "point", mp.name);
+      if (!names.insert(mp.name).second) p["name"].fail("duplicate point name \"" + mp.name + "\"");
+      mp.body = bodyRef(p["body"]);
+      if (mp.body < 0) p["body"].fail("a measuring point moves with a body, not with ground");
+      const JsonIn pos = p["position"];
+      if (pos.json().is_string()) {
+        if (pos.string() != "cg")
+          pos.fail("expected [x, y, z] (m, ground axes at the reference configuration) or \"cg\" (the model's centre of mass)");
+        double mass = 0;
+        Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+        for (const Body& b : m_.bodies) {
+          if (b.node < 0) continue;
+          mass += b.mass.value;
+          moment += b.mass.value * Eigen::Vector3d(b.com[0].value, b.com[1].value, b.com[2].value);
+        }
+        mp.position = moment / mass;
+        mp.at_cg = true;
+      } else {
+        mp.position = pos.vec3(&m_);
+      }
+      mp.accelerometer = p.has("accelerometer") ? p["accelerometer"].boolean() : false;
+      mp.description = p.has("description") ? p["description"].string() : "";
+      m_.points.push_back(mp);
+    }
   }
 
   void damperTable(const JsonIn& t, ForceElement& e) const {

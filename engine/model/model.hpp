@@ -164,6 +164,19 @@ struct VehicleInfo {
   int steering_coord = -1;      // kinematically driven steering actuator coordinate δ
   std::vector<int> cyclic;      // coordinates free in equilibrium (x, y, yaw, wheel spins)
   std::vector<int> spin;        // wheel spin coordinates (rates solved in equilibrium)
+  // The sprung mass (the bodywork's pieces): its roll and pitch are their mass-weighted means
+  // (vehicle.sprung.roll|pitch). Default: the bodywork alone.
+  std::vector<int> sprung;
+};
+
+// A named measuring point fixed to a body (a seat, a sensor): channels point.<name>.* of its
+// position, velocity and acceleration (docs/model-format.md, "points").
+struct MeasuringPoint {
+  std::string name, description;
+  int body = -1;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // reference configuration, ground axes [m]
+  bool at_cg = false;          // position computed: the whole model's centre of mass at reference
+  bool accelerometer = false;  // also point.<name>.sensor.x|y|z: what a body-fixed accelerometer reads
 };
 
 struct Model {
@@ -182,6 +195,7 @@ struct Model {
   std::vector<SpeedController> controllers;
   Road road;
   VehicleInfo vehicle;
+  std::vector<MeasuringPoint> points;
 
   int nq() const { return static_cast<int>(nodes.size()); }
   int ncons() const { return static_cast<int>(rows.size()); }

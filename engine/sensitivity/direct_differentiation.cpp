@@ -432,6 +432,7 @@ class SensitivityHooks : public SimulationHooks {
         add([&] { return "tire." + tn + ".grip"; }, "-", tireGrip(m_, k, a.tires[k]));
       }
     }
+    pointChannels(m_, a, add);
   }
 
   const Model& m_;

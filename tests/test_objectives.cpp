@@ -72,6 +72,20 @@ TEST(Objectives, ComfortGradientMatchesFiniteDifferences) {
   checkGradients(man, {"l0_r"}, 3e-4, 1e-4, 1e-4, 1e-11);
 }
 
+// ISO 2631-1 comfort at the driver's seat (weighted r.m.s. and VDV of the Wk-weighted vertical
+// acceleration): the gradient is the same filter applied to the sensitivities, against central
+// differences of whole runs at rtol 1e-11 (as for ψc above).
+TEST(Objectives, Iso2631ComfortGradientMatchesFiniteDifferences) {
+  for (auto measure : {Maneuver::Comfort::Measure::Iso2631Rms, Maneuver::Comfort::Measure::Iso2631Vdv}) {
+    Maneuver man = tight("speed-bumps", 2.2);
+    man.road.bumps.resize(1);
+    man.comfort.measure = measure;
+    man.comfort.point = "driver_seat";
+    man.comfort.axis = 2;
+    checkGradients(man, {"l0_r"}, 3e-4, 1e-4, 1e-4, 1e-11);
+  }
+}
+
 // Objective values: ψh is minus the area under a_y in the transient window, so it is negative
 // for a left step steer; ψc is positive; the constraints hold for the bundled maneuvers and
 // the KS aggregate bounds the true maximum from above by at most ln(N)/ρ.

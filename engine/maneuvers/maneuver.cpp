@@ -14,7 +14,7 @@ Maneuver loadManeuver(const std::string& path) { return parseManeuver(JsonIn::pa
 Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const std::string& pointer) {
   const JsonIn j(doc, path, pointer);
   j.allowKeys({"name", "description", "type", "speed", "t_end", "dt_out", "steering", "transient", "road",
-               "bumps", "integrator"});
+               "bumps", "integrator", "comfort"});
   Maneuver m;
   m.file = path;
   m.name = j.has("name") ? j["name"].string() : path;
@@ -67,6 +67,27 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
     if (sp <= len) b["spacing"].fail("bumps overlap: spacing must exceed the bump length [m]");
     for (int i = 0; i < static_cast<int>(count); ++i) m.road.bumps.push_back(SpeedBump{x0 + i * sp, len, h});
     validateRoad(m.road, path, pointer + "/bumps");
+  }
+  if (j.has("comfort")) {
+    const JsonIn c = j["comfort"];
+    if (m.kind == Maneuver::Kind::StepSteer)
+      c.fail("a step steer's objective is handling; \"comfort\" belongs to speed_bumps and straight runs");
+    c.allowKeys({"measure", "point", "axis", "description"});
+    const std::string measure = c["measure"].string();
+    if (measure == "paper") m.comfort.measure = Maneuver::Comfort::Measure::Paper;
+    else if (measure == "iso2631_rms") m.comfort.measure = Maneuver::Comfort::Measure::Iso2631Rms;
+    else if (measure == "iso2631_vdv") m.comfort.measure = Maneuver::Comfort::Measure::Iso2631Vdv;
+    else c["measure"].fail("unknown comfort measure \"" + measure + "\" (expected paper, iso2631_rms or iso2631_vdv)");
+    if (m.comfort.measure != Maneuver::Comfort::Measure::Paper) {
+      m.comfort.point = c["point"].string();
+      const std::string axis = c.has("axis") ? c["axis"].string() : "z";
+      if (axis == "x") m.comfort.axis = 0;
+      else if (axis == "y") m.comfort.axis = 1;
+      else if (axis == "z") m.comfort.axis = 2;
+      else c["axis"].fail("expected \"x\", \"y\" or \"z\" (intermediate axes), found \"" + axis + "\"");
+    } else if (c.has("point") || c.has("axis")) {
+      c.fail("the paper's comfort measure is the bodywork's vertical acceleration: it takes no point or axis");
+    }
   }
   return m;
 }

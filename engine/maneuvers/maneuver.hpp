@@ -20,6 +20,15 @@ struct Maneuver {
   double transient_t0 = 0.0, transient_t1 = 0.0;  // handling objective interval [s]
   Road road;
   IntegratorOptions integrator;
+  // The comfort objective of a bump or straight run (docs/maneuvers.md, "comfort"): the paper's
+  // ψc of the bodywork's vertical acceleration (default), or after ISO 2631-1 the weighted r.m.s.
+  // value or the VDV of a measuring point's acceleration along one intermediate axis (Wk on z,
+  // Wd on x and y).
+  struct Comfort {
+    enum class Measure { Paper, Iso2631Rms, Iso2631Vdv } measure = Measure::Paper;
+    std::string point;  // measuring point (Model::points)
+    int axis = 2;       // 0 x, 1 y, 2 z
+  } comfort;
 };
 
 // Load and validate (InputError naming the file and JSON pointer).

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/core/errors.hpp"
+#include "engine/optimization/iso2631.hpp"
 
 namespace camber {
 namespace {
@@ -76,6 +77,34 @@ Evaluation evaluateRun(const Model& m, const Maneuver& man, const SimulationResu
     for (size_t j = 0; j < np; ++j) {
       const auto& day = sensOf(*sens, j, "vehicle.ay");
       for (size_t k = 0; k < t.size(); ++k) ev.objective.gradient[j] -= w[k] * day[k];
+    }
+  } else if (man.comfort.measure != Maneuver::Comfort::Measure::Paper) {
+    // ISO 2631-1 at a measuring point: the weighted signal of the point's acceleration, and of its
+    // sensitivities through the same (linear) filter.
+    const Maneuver::Comfort& cf = man.comfort;
+    bool known = false;
+    std::string declared;
+    for (const MeasuringPoint& p : m.points) {
+      known = known || p.name == cf.point;
+      declared += (declared.empty() ? "" : ", ") + p.name;
+    }
+    if (!known)
+      throw InputError(man.file, "/comfort/point", "the model " + m.file + " has no measuring point \"" + cf.point +
+                                                       "\" (declared: " + (declared.empty() ? "none" : declared) + ")");
+    const char* axes[3] = {"x", "y", "z"};
+    const iso2631::Weighting wt = cf.axis == 2 ? iso2631::Weighting::Wk : iso2631::Weighting::Wd;
+    const std::string ch = "point." + cf.point + ".a" + axes[cf.axis];
+    iso2631::Filter filter(wt);
+    const std::vector<double> aw = filter.apply(t, channelOf(run, ch));
+    const bool vdv = cf.measure == Maneuver::Comfort::Measure::Iso2631Vdv;
+    ev.objective.name = "comfort";
+    ev.objective.unit = vdv ? "m/s^1.75" : "m/s^2";
+    ev.objective.description = std::string(vdv ? "vibration dose value (ISO 2631-1)" : "weighted r.m.s. acceleration (ISO 2631-1)") +
+                               " of " + ch + ", weighting " + iso2631::name(wt) + ", over the run";
+    ev.objective.value = vdv ? iso2631::vdv(t, aw) : iso2631::rms(t, aw);
+    for (size_t j = 0; j < np; ++j) {
+      const std::vector<double> daw = filter.apply(t, sensOf(*sens, j, ch));
+      ev.objective.gradient[j] = vdv ? iso2631::vdvDerivative(t, aw, daw) : iso2631::rmsDerivative(t, aw, daw);
     }
   } else {
     ev.objective.name = "comfort";

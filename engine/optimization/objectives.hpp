@@ -5,6 +5,9 @@
 //                      ∂ψh/∂b = -∫ ∂a_y/∂b dt (eq. 11);
 //   comfort (eq. 12)   ψc = sqrt(∫_0^T z̈² dt) over the bump run, z̈ the bodywork vertical
 //                      acceleration (vehicle.az), ∂ψc/∂b = (1/ψc) ∫ z̈ ∂z̈/∂b dt (eq. 13).
+//   or, when the maneuver's `comfort` block asks for it, ISO 2631-1 at a measuring point: the
+//   weighted r.m.s. a_w or the VDV of the point's Wk / Wd-weighted acceleration
+//   (engine/optimization/iso2631.hpp), gradients through the same linear filter.
 // The integrals are trapezoidal sums over the output samples (the same rule for the value and
 // its gradient, so the gradient is the exact derivative of the computed value).
 // Constraints, feasible when ≤ 0, aggregated over all tires and samples by the

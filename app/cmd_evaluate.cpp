@@ -50,8 +50,10 @@ void registerEvaluate(CLI::App& app) {
   cmd->add_option("--ks-rho", oo.ks_rho, "Kreisselmeier-Steinhauser aggregation parameter [-]")->capture_default_str()->check(kFinitePositive);
   cmd->callback([] {
     const Maneuver man = loadManeuver(maneuver);
-    if (man.kind == Maneuver::Kind::Straight)
-      throw InputError(maneuver, "/type", "a straight run has no objective: use a step_steer or speed_bumps maneuver");
+    if (man.objective().empty())
+      throw InputError(maneuver, "/type",
+                       "a straight run has no objective without a \"comfort\" block: use a step_steer or speed_bumps "
+                       "maneuver, or give the run a comfort measure");
     const Model m = applyManeuver(loadModel(file, parseSets(sets)), man);
     const std::vector<int> sel = gradient ? selectParameters(m, splitCommaList(params)) : std::vector<int>{};
     const Evaluation ev = evaluateManeuver(m, man, sel, oo);

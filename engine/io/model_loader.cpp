@@ -3,7 +3,9 @@
 #include "engine/io/atomic_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 #include <Eigen/Eigenvalues>
 #include <filesystem>
 #include <functional>
@@ -27,9 +29,50 @@ void checkName(const JsonIn& where, const char* kind, const std::string& name) {
 namespace {
 
 Road parseRoad(const JsonIn& j, const Model& m) {
-  j.allowKeys({"mu", "bumps", "description"});
+  j.allowKeys({"mu", "bumps", "profile", "description"});
   Road r;
   if (j.has("mu")) r.mu = j["mu"].constant(&m);
+  if (j.has("profile")) {
+    // A random profile after ISO 8608 (engine/road/road.hpp, docs/maneuvers.md).
+    const JsonIn p = j["profile"];
+    p.allowKeys({"class", "gd0", "waviness", "seed", "x_start", "length", "ramp", "n_min", "n_max", "components",
+                 "half_track", "description"});
+    RoadProfileSpec s;
+    if (p.has("class") == p.has("gd0")) p.fail("give the ISO 8608 road class (\"class\": \"A\" ... \"H\") or \"gd0\" [m³], one of them");
+    if (p.has("class")) {
+      s.road_class = p["class"].string();
+      try {
+        s.gd0 = iso8608ClassGd0(s.road_class);
+      } catch (const std::invalid_argument&) {
+        p["class"].fail("expected an ISO 8608 road class \"A\" ... \"H\", found \"" + s.road_class + "\"");
+      }
+    } else {
+      s.gd0 = p["gd0"].positive();
+    }
+    if (p.has("waviness")) s.waviness = p["waviness"].positive();
+    if (p.has("seed")) {
+      const double seed = p["seed"].number();
+      if (seed < 0 || seed != std::floor(seed) || seed > 9007199254740992.0) p["seed"].fail("expected a whole number >= 0");
+      s.seed = static_cast<unsigned long long>(seed);
+    }
+    if (p.has("x_start")) s.x_start = p["x_start"].number();
+    if (!std::isfinite(s.x_start)) p["x_start"].fail("expected a finite number [m]");
+    if (p.has("length")) s.length = p["length"].positive();
+    if (p.has("ramp")) s.ramp = p["ramp"].positive();
+    if (!(s.length > 2 * s.ramp)) p["length"].fail("the profile must be longer than its two fade ramps (2 × ramp) [m]");
+    if (p.has("n_min")) s.n_min = p["n_min"].positive();
+    if (p.has("n_max")) s.n_max = p["n_max"].positive();
+    if (!(s.n_max > s.n_min)) p["n_max"].fail("expected n_max > n_min [cycles/m]");
+    if (s.n_max > 20.0) p["n_max"].fail("at most 20 cycles/m (wavelengths under 5 cm are below a tire's contact patch)");
+    if (s.length * s.n_max > 2e5) p["length"].fail("length × n_max is at most 2e5 (the profile's table: 20 nodes per shortest wavelength)");
+    if (p.has("components")) {
+      const double c = p["components"].positive();
+      if (c != std::floor(c) || c > 10000) p["components"].fail("expected a whole number from 1 to 10000");
+      s.components = static_cast<int>(c);
+    }
+    if (p.has("half_track")) s.half_track = p["half_track"].positive();
+    r.profile = std::make_shared<const RoadProfile>(s);
+  }
   if (j.has("bumps")) {
     const JsonIn bs = j["bumps"];
     for (size_t i = 0; i < bs.size(); ++i) {

@@ -70,6 +70,7 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
   }
   if (j.has("comfort")) {
     const JsonIn c = j["comfort"];
+    m.comfort.given = true;
     if (m.kind == Maneuver::Kind::StepSteer)
       c.fail("a step steer's objective is handling; \"comfort\" belongs to speed_bumps and straight runs");
     c.allowKeys({"measure", "point", "axis", "description"});
@@ -90,6 +91,12 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
     }
   }
   return m;
+}
+
+std::string Maneuver::objective() const {
+  if (kind == Kind::StepSteer) return "handling";
+  if (kind == Kind::SpeedBumps || comfort.given) return "comfort";
+  return "";
 }
 
 Model applyManeuver(const Model& vehicle, const Maneuver& man) {

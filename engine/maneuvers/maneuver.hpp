@@ -28,7 +28,11 @@ struct Maneuver {
     enum class Measure { Paper, Iso2631Rms, Iso2631Vdv } measure = Measure::Paper;
     std::string point;  // measuring point (Model::points)
     int axis = 2;       // 0 x, 1 y, 2 z
+    bool given = false; // the file has a "comfort" block (a straight run has an objective only then)
   } comfort;
+  // The objective this maneuver defines: "handling" (step steer), "comfort" (bumps; a straight
+  // run with a "comfort" block), or "" (a straight run without one).
+  std::string objective() const;
 };
 
 // Load and validate (InputError naming the file and JSON pointer).

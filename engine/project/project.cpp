@@ -243,13 +243,13 @@ Project buildProject(nlohmann::json doc, const std::string& path, const std::str
       pm.source = p.file + "#" + e.pointer() + "/inline";
       pm.maneuver = parseManeuver(e["inline"].json(), path, e.pointer() + "/inline");
     }
-    const std::string natural = pm.maneuver.kind == Maneuver::Kind::StepSteer    ? "handling"
-                                : pm.maneuver.kind == Maneuver::Kind::SpeedBumps ? "comfort"
-                                                                                  : "";
-    if (natural.empty()) e.fail("a straight run defines no objective: use a step_steer or speed_bumps maneuver");
+    const std::string natural = pm.maneuver.objective();
+    if (natural.empty())
+      e.fail("a straight run defines no objective without a \"comfort\" block: use a step_steer or speed_bumps "
+             "maneuver, or give the run a comfort measure");
     pm.objective = e.has("objective") ? oneOf(e["objective"], {"handling", "comfort"}) : natural;
     if (pm.objective != natural)
-      e["objective"].fail("a " + std::string(natural == "handling" ? "step_steer" : "speed_bumps") +
+      e["objective"].fail("a " + std::string(natural == "handling" ? "step_steer" : "speed_bumps or straight") +
                           " maneuver defines the " + natural + " objective, not " + pm.objective);
     p.maneuvers.push_back(std::move(pm));
   }

@@ -129,10 +129,10 @@ inline double sampleDeepest(const V3<double>& c, const RimBasis<double>& b, doub
   return best_theta;
 }
 
-// Coarse grid size: at least `samples`, and at least 16 points per shortest bump along the rim.
+// Coarse grid size: at least `samples`, and at least 16 points per shortest road feature (bump
+// length, the profile's shortest wavelength) along the rim.
 inline int coarseSamples(const Road& road, double radius, double theta_max, int samples) {
-  double shortest = 1e300;
-  for (const SpeedBump& b : road.bumps) shortest = std::min(shortest, b.length);
+  const double shortest = road.shortestFeature();
   const double arc = 2.0 * theta_max * radius;
   const double needed = std::ceil(16.0 * arc / shortest) + 1.0;
   return static_cast<int>(std::min(4001.0, std::max(static_cast<double>(samples), needed)));

@@ -172,6 +172,8 @@ TEST(RoadProfile, JsonErrors) {
   expectRoadError({{"class", "B"}, {"seed", -1}}, "/road/profile/seed");
   expectRoadError({{"class", "B"}, {"components", 2.5}}, "/road/profile/components");
   expectRoadError({{"class", "B"}, {"roughness", 1}}, "/road/profile/roughness");
+  expectRoadError({{"class", "B"}, {"length", 5000.0}}, "at most 2e6");
+  expectRoadError({{"class", "B"}, {"n_min", 1e-9}}, "/road/profile/n_min");
   const Road r = parseRoadJson({{"profile", {{"class", "C"}, {"seed", 9}}}}, "m.json", "/road");
   ASSERT_TRUE(r.profile);
   EXPECT_DOUBLE_EQ(r.profile->spec().gd0, 256e-6);

@@ -64,12 +64,18 @@ Road parseRoad(const JsonIn& j, const Model& m) {
     if (p.has("n_max")) s.n_max = p["n_max"].positive();
     if (!(s.n_max > s.n_min)) p["n_max"].fail("expected n_max > n_min [cycles/m]");
     if (s.n_max > 20.0) p["n_max"].fail("at most 20 cycles/m (wavelengths under 5 cm are below a tire's contact patch)");
-    if (s.length * s.n_max > 2e5) p["length"].fail("length × n_max is at most 2e5 (the profile's table: 20 nodes per shortest wavelength)");
+    if (s.n_min < 1e-4) p["n_min"].fail("at least 1e-4 cycles/m (wavelengths up to 10 km)");
+    if (s.waviness > 10) p["waviness"].fail("expected a waviness w from 0 to 10 (ISO 8608: 2)");
     if (p.has("components")) {
       const double c = p["components"].positive();
       if (c != std::floor(c) || c > 10000) p["components"].fail("expected a whole number from 1 to 10000");
       s.components = static_cast<int>(c);
     }
+    // The table costs length × 20 n_max nodes × components cosines per track (about 1 s per 1e6).
+    if (s.length * s.n_max * s.components > 2e6)
+      p["length"].fail("length × n_max × components is at most 2e6 (the profile's table takes 20 nodes per shortest "
+                       "wavelength and sums every component at each): " + formatNumber(s.length) + " m × " +
+                       formatNumber(s.n_max) + " cycles/m × " + std::to_string(s.components) + " components");
     if (p.has("half_track")) s.half_track = p["half_track"].positive();
     r.profile = std::make_shared<const RoadProfile>(s);
   }

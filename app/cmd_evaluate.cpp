@@ -1,5 +1,6 @@
 // camber evaluate MODEL.json --maneuver M.json [--set NAME=VALUE ...] [--gradient] [--params ...]
 // The maneuver's objective and the grip and contact constraints as JSON, with exact gradients.
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -62,7 +63,7 @@ void registerEvaluate(CLI::App& app) {
       const Parameter& q = m.parameters[static_cast<size_t>(p)];
       params_json.push_back({{"name", q.name}, {"value", q.value}, {"unit", q.unit}, {"lower", q.lower}, {"upper", q.upper}});
     }
-    const nlohmann::json out = {{"model", m.name},
+    nlohmann::json out = {{"model", m.name},
                                 {"maneuver", man.name},
                                 {"objective", criterionJson(m, ev, ev.objective, false)},
                                 {"constraints", {criterionJson(m, ev, ev.grip, true), criterionJson(m, ev, ev.contact, true)}},
@@ -70,6 +71,27 @@ void registerEvaluate(CLI::App& app) {
                                 {"parameters", params_json},
                                 {"steps", ev.steps},
                                 {"wall_seconds", ev.wall_seconds}};
+    if (ev.has_iso7401) {
+      const StepSteerMetrics& k = ev.iso7401;
+      const char* in = ev.steer_is_wheel ? "steering-wheel angle" : "steering actuator angle";
+      out["iso7401"] = {
+          {"input", in},
+          {"reference_time_s", k.t_ref},
+          {"steer_final_rad", k.steer_final},
+          {"yaw_rate_steady_rad_s", k.yaw_rate_ss},
+          {"lateral_acceleration_steady_m_s2", k.ay_ss},
+          {"roll_steady_rad", k.roll_ss},
+          {"yaw_rate_gain_1_s", k.yaw_rate_gain},
+          {"lateral_acceleration_gain_m_s2_per_rad", k.ay_gain},
+          {"yaw_rate_response_time_s", k.yaw_response_time},
+          {"lateral_acceleration_response_time_s", k.ay_response_time},
+          {"yaw_rate_peak_response_time_s", k.yaw_peak_time},
+          {"yaw_rate_overshoot", k.yaw_overshoot},
+          {"roll_gradient_rad_per_m_s2", k.roll_gradient},
+          {"roll_gradient_deg_per_g", k.roll_gradient * 180.0 / M_PI * 9.81},
+          {"description", "ISO 7401 step-steer metrics: times from the input's 50 % point; steady state = mean of the "
+                          "last 1 s; a_y at the vehicle's centre of mass (vehicle.cg.ay), roll of the sprung mass"}};
+    }
     std::printf("%s\n", out.dump(1).c_str());
   });
 }

@@ -511,8 +511,9 @@ doc = {
                            {"joint": "chassis", "coordinate": "yaw"}, {"joint": "spin_fl"}, {"joint": "spin_fr"},
                            {"joint": "spin_rl"}, {"joint": "spin_rr"}],
                 "spin": [{"joint": "spin_fl"}, {"joint": "spin_fr"}, {"joint": "spin_rl"}, {"joint": "spin_rr"}],
+                "steering_ratio": 18.0,
                 "sprung": ["body_front", "body_rear"],
-                "description": "bodywork = front half (its motion is reported); cyclic = coordinates free in steady running; sprung = the two halves (vehicle.sprung.roll|pitch)"},
+                "description": "bodywork = front half (its motion is reported); cyclic = coordinates free in steady running; sprung = the two halves (vehicle.sprung.roll|pitch); steering_ratio = steering-wheel angle per pitman-arm angle of the steering box (estimate: recirculating-ball boxes of coaches 17-22; with the linkage's 1.36 the overall ratio is about 24.5)"},
     # Measuring points (docs/coach.md, "Measuring points"): positions of a 12 m high-decker coach
     # (bodywork from x = 2.7 m to -9.3 m), estimates; the driver sits on the left (y > 0).
     "points": [

@@ -744,7 +744,7 @@ class Builder {
 
   void vehicle() {
     const JsonIn v = root_["vehicle"];
-    v.allowKeys({"bodywork", "steering", "cyclic", "spin", "sprung", "description"});
+    v.allowKeys({"bodywork", "steering", "steering_ratio", "cyclic", "spin", "sprung", "description"});
     m_.vehicle.present = true;
     m_.vehicle.bodywork = bodyRef(v["bodywork"]);
     if (m_.vehicle.bodywork < 0) v["bodywork"].fail("the bodywork cannot be ground");
@@ -752,6 +752,12 @@ class Builder {
       m_.vehicle.steering_coord = coordRef(v["steering"]);
       if (m_.driven[static_cast<size_t>(m_.vehicle.steering_coord)] < 0)
         v["steering"].fail("the steering coordinate must be kinematically driven (add a driver)");
+    }
+    if (v.has("steering_ratio")) {
+      if (!v.has("steering")) v["steering_ratio"].fail("a steering ratio needs the steering coordinate (\"steering\")");
+      m_.vehicle.steering_ratio = v["steering_ratio"].constant(&m_);
+      if (!(m_.vehicle.steering_ratio > 0) || !std::isfinite(m_.vehicle.steering_ratio))
+        v["steering_ratio"].fail("expected a positive ratio (steering-wheel angle per actuator angle)");
     }
     auto list = [&](const char* key, std::vector<int>& out) {
       if (!v.has(key)) return;

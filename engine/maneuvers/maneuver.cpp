@@ -37,11 +37,16 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
   }
   if (m.kind == Maneuver::Kind::StepSteer) {
     const JsonIn s = j["steering"];
-    s.allowKeys({"t0", "rate", "amplitude", "description"});
+    s.allowKeys({"t0", "rate", "amplitude", "wheel_rate", "wheel_amplitude", "description"});
     m.steer_t0 = s["t0"].number();
-    m.steer_rate = s["rate"].positive();
-    m.steer_amplitude = s["amplitude"].number();
-    if (m.steer_amplitude == 0) s["amplitude"].fail("a step steer needs a non-zero amplitude [rad]");
+    m.steer_wheel = s.has("wheel_amplitude");
+    if (m.steer_wheel == s.has("amplitude"))
+      s.fail("give the actuator's \"amplitude\" and \"rate\", or the steering wheel's \"wheel_amplitude\" and "
+             "\"wheel_rate\" (divided by the vehicle's steering_ratio), one pair");
+    const char* amp = m.steer_wheel ? "wheel_amplitude" : "amplitude";
+    m.steer_rate = s[m.steer_wheel ? "wheel_rate" : "rate"].positive();
+    m.steer_amplitude = s[amp].number();
+    if (m.steer_amplitude == 0) s[amp].fail("a step steer needs a non-zero amplitude [rad]");
     if (m.steer_t0 < 0 || m.steer_t0 >= m.t_end) s["t0"].fail("the steering input must start inside [0, t_end)");
     const JsonIn tr = j["transient"];
     tr.allowKeys({"t0", "t1"});
@@ -112,7 +117,14 @@ Model applyManeuver(const Model& vehicle, const Maneuver& man) {
     dr.f = TimeFunction{};
     dr.f.kind = TimeFunction::Kind::Ramp;
     dr.f.a = Real{0.0, -1};
-    dr.f.b = Real{man.steer_amplitude, -1};
+    double amplitude = man.steer_amplitude;
+    if (man.steer_wheel) {
+      if (!(m.vehicle.steering_ratio > 0))
+        throw InputError(m.file, "/vehicle/steering_ratio",
+                         "the maneuver " + man.file + " gives a steering-wheel angle: the vehicle needs its steering_ratio");
+      amplitude /= m.vehicle.steering_ratio;
+    }
+    dr.f.b = Real{amplitude, -1};
     dr.f.t0 = Real{man.steer_t0, -1};
     dr.f.duration = Real{std::abs(man.steer_amplitude) / man.steer_rate, -1};
   }

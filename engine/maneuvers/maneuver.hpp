@@ -17,6 +17,9 @@ struct Maneuver {
   double t_end = 5.0, dt_out = 0.01;
   // Step steer: the steering actuator ramps from 0 at t0 at `rate` to `amplitude`.
   double steer_t0 = 1.0, steer_rate = 0.0, steer_amplitude = 0.0;
+  // The amplitude and rate are steering-wheel values (rad, rad/s), divided by the vehicle's
+  // steering_ratio to drive the actuator (`steering.wheel_amplitude`, `.wheel_rate`).
+  bool steer_wheel = false;
   double transient_t0 = 0.0, transient_t1 = 0.0;  // handling objective interval [s]
   Road road;
   IntegratorOptions integrator;

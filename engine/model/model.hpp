@@ -162,6 +162,7 @@ struct VehicleInfo {
   bool present = false;
   int bodywork = -1;            // body whose accelerations and attitude are reported
   int steering_coord = -1;      // kinematically driven steering actuator coordinate δ
+  double steering_ratio = 0.0;  // steering-wheel angle per actuator angle (0: not given)
   std::vector<int> cyclic;      // coordinates free in equilibrium (x, y, yaw, wheel spins)
   std::vector<int> spin;        // wheel spin coordinates (rates solved in equilibrium)
   // The sprung mass (the bodywork's pieces): its roll and pitch are their mass-weighted means

@@ -78,6 +78,19 @@ Evaluation evaluateRun(const Model& m, const Maneuver& man, const SimulationResu
       const auto& day = sensOf(*sens, j, "vehicle.ay");
       for (size_t k = 0; k < t.size(); ++k) ev.objective.gradient[j] -= w[k] * day[k];
     }
+    if (m.vehicle.steering_coord >= 0) {
+      ev.steer_is_wheel = m.vehicle.steering_ratio > 0;
+      std::vector<double> steer = channelOf(run, "q." + m.coordName(m.vehicle.steering_coord));
+      if (ev.steer_is_wheel)
+        for (double& s : steer) s *= m.vehicle.steering_ratio;
+      try {
+        ev.iso7401 = stepSteerMetrics(t, steer, channelOf(run, "vehicle.yaw_rate"), channelOf(run, "vehicle.cg.ay"),
+                                      channelOf(run, "vehicle.sprung.roll"));
+        ev.has_iso7401 = true;
+      } catch (const std::invalid_argument&) {
+        // A run too short for a steady state, or a response that never settles: no metrics.
+      }
+    }
   } else if (man.comfort.measure != Maneuver::Comfort::Measure::Paper) {
     // ISO 2631-1 at a measuring point: the weighted signal of the point's acceleration, and of its
     // sensitivities through the same (linear) filter.

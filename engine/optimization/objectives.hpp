@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/maneuvers/iso7401.hpp"
 #include "engine/maneuvers/maneuver.hpp"
 #include "engine/sensitivity/direct_differentiation.hpp"
 
@@ -39,6 +40,11 @@ struct Criterion {
 
 struct Evaluation {
   std::string maneuver;
+  // Step steers: the ISO 7401 metrics of the run (engine/maneuvers/iso7401.hpp), the input as a
+  // steering-wheel angle when the vehicle has a steering_ratio (steer_is_wheel), else the
+  // actuator's; a_y at the vehicle's centre of mass, the sprung mass's roll.
+  bool has_iso7401 = false, steer_is_wheel = false;
+  StepSteerMetrics iso7401;
   std::vector<int> params;
   Criterion objective, grip, contact;
   double wall_seconds = 0.0;

@@ -71,6 +71,14 @@ S bodyPitch(const Mat3<S>& R) {
   return std::abs(value(R(2, 0))) < 1.0 ? S(-asin(R(2, 0))) : S(value(R(2, 0)) > 0 ? -M_PI / 2 : M_PI / 2);
 }
 
+// Sideslip angle atan(v_y / |v_x|) of a velocity in vehicle axes (|v_x| kept at least 1e-9 m/s).
+template <class S>
+S sideslip(const Vec3<S>& v) {
+  using std::atan2;
+  const S vx = value(v.x()) >= 1e-9 ? v.x() : (value(v.x()) <= -1e-9 ? S(-v.x()) : S(1e-9));
+  return S(atan2(v.y(), vx));
+}
+
 // Measuring points (Model::points), for any model: add(name, unit, value) per channel, in a
 // fixed order. Position in ground axes; velocity and acceleration (kinematic, without gravity)
 // in the intermediate axes (ground axes without a vehicle block); with `accelerometer` also the
@@ -112,18 +120,13 @@ S tireGrip(const Model& m, size_t k, const TireReport<S>& t) {
 // add(name, unit, value) for each channel, in a fixed order.
 template <class S, class Add>
 void vehicleChannels(const Model& m, const Data<S>& d, Add& add) {
-  using std::asin;
   using std::atan2;
   const int b = m.vehicle.bodywork;
   const int n = m.bodies[static_cast<size_t>(b)].node;
   const Mat3<S>& R = d.R[static_cast<size_t>(n)];
-  const Vec6<S>& Z = d.Z[static_cast<size_t>(n)];
-  const Vec6<S> A = nodeAcceleration(d, n);
-  const Vec3<S> c = d.c[static_cast<size_t>(b)];
-  const Vec3<S> w = Z.template tail<3>();
-  const Vec3<S> v = Z.template head<3>() + w.cross(c);
-  const Vec3<S> a = A.template head<3>() + A.template tail<3>().cross(c) + w.cross(v);
-  const Vec3<S> vb = R.transpose() * v, ab = R.transpose() * a;
+  const Vec3<S> w = d.Z[static_cast<size_t>(n)].template tail<3>();
+  const PointMotion<S> com = pointMotion(d, n, d.c[static_cast<size_t>(b)]);
+  const Vec3<S> vb = R.transpose() * com.v, ab = R.transpose() * com.a;
   add("vehicle.speed", "m/s", vb.x());
   add("vehicle.ax", "m/s²", ab.x());
   add("vehicle.ay", "m/s²", ab.y());
@@ -132,8 +135,7 @@ void vehicleChannels(const Model& m, const Data<S>& d, Add& add) {
   add("vehicle.pitch", "rad", bodyPitch(R));
   add("vehicle.yaw", "rad", S(atan2(R(1, 0), R(0, 0))));
   add("vehicle.yaw_rate", "rad/s", w.z());
-  const S vx = value(vb.x()) >= 1e-9 ? vb.x() : (value(vb.x()) <= -1e-9 ? S(-vb.x()) : S(1e-9));
-  add("vehicle.sideslip", "rad", S(atan2(vb.y(), vx)));
+  add("vehicle.sideslip", "rad", sideslip(vb));
   for (const ForceElement& e : m.forces) {
     if (e.kind != ForceElement::Kind::Tire) continue;
     const int wn = m.bodies[static_cast<size_t>(e.body_a)].node;
@@ -164,8 +166,7 @@ void vehicleChannels(const Model& m, const Data<S>& d, Add& add) {
   add("vehicle.cg.vx", "m/s", vi.x());
   add("vehicle.cg.vy", "m/s", vi.y());
   for (int i = 0; i < 3; ++i) add(std::string("vehicle.cg.a") + xyz[i], "m/s²", ai(i));
-  const S vcx = value(vi.x()) >= 1e-9 ? vi.x() : (value(vi.x()) <= -1e-9 ? S(-vi.x()) : S(1e-9));
-  add("vehicle.cg.sideslip", "rad", S(atan2(vi.y(), vcx)));
+  add("vehicle.cg.sideslip", "rad", sideslip(vi));
   S ms(0.0), roll(0.0), pitch(0.0);
   for (int sb : m.vehicle.sprung) {
     const Mat3<S>& Rs = d.R[static_cast<size_t>(m.bodies[static_cast<size_t>(sb)].node)];

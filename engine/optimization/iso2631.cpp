@@ -52,7 +52,7 @@ struct Filter::Impl {
   Eigen::MatrixXd Phi, G1, G2;
 };
 
-Filter::Filter(Weighting w) : p_(new Impl) {
+Filter::Filter(Weighting w) : p_(std::make_unique<Impl>()) {
   // Series connection of the sections, each in controllable canonical form.
   Eigen::MatrixXd A(0, 0), B(0, 1), C(1, 0), D = Eigen::MatrixXd::Identity(1, 1);
   for (const Section& q : sections(w)) {
@@ -81,7 +81,7 @@ Filter::Filter(Weighting w) : p_(new Impl) {
   p_->D = D;
 }
 
-Filter::~Filter() { delete p_; }
+Filter::~Filter() = default;
 
 std::vector<double> Filter::apply(const std::vector<double>& t, const std::vector<double>& u) {
   if (t.size() != u.size()) throw std::invalid_argument("iso2631::Filter: times and samples differ in length");

@@ -8,6 +8,7 @@
 // the sensitivity of the weighted signal: the comfort objectives' gradients come from the same
 // filter applied to the sensitivity channels (engine/optimization/objectives.cpp).
 #include <complex>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -31,13 +32,11 @@ class Filter {
  public:
   explicit Filter(Weighting w);
   ~Filter();
-  Filter(const Filter&) = delete;
-  Filter& operator=(const Filter&) = delete;
   std::vector<double> apply(const std::vector<double>& t, const std::vector<double>& u);
 
  private:
   struct Impl;
-  Impl* p_;
+  std::unique_ptr<Impl> p_;
 };
 
 // Weighted r.m.s. a_w = sqrt(1/T ∫ a² dt) [m/s²] and VDV = (∫ a⁴ dt)^¼ [m/s^1.75] of a (weighted)

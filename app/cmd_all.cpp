@@ -14,6 +14,7 @@ void registerAll(CLI::App& app) {
   registerEvaluate(app);
   registerFdStudy(app);
   registerTire(app);
+  registerKinematics(app);
   registerRun(app);
   registerGui(app);
   registerRender(app);

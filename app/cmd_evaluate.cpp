@@ -40,7 +40,7 @@ void registerEvaluate(CLI::App& app) {
   static bool gradient = false;
   static ObjectiveOptions oo;
   cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON): step_steer (handling) or speed_bumps (comfort)")
+  cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON): step_steer (handling), speed_bumps (comfort), steady_state (understeer) or straight with a comfort block")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
@@ -91,6 +91,40 @@ void registerEvaluate(CLI::App& app) {
           {"roll_gradient_deg_per_g", k.roll_gradient * 180.0 / M_PI * 9.81},
           {"description", "ISO 7401 step-steer metrics: times from the input's 50 % point; steady state = mean of the "
                           "last 1 s; a_y at the vehicle's centre of mass (vehicle.cg.ay), roll of the sprung mass"}};
+    }
+    if (ev.has_iso4138) {
+      const SteadyStateMetrics& k = ev.iso4138;
+      const Evaluation::Bicycle& b = ev.bicycle;
+      const double dg = 180.0 / M_PI * 9.81;  // rad/(m/s²) -> deg/g
+      out["iso4138"] = {
+          {"method", "constant speed, steering-wheel angle increased slowly (linear ramp)"},
+          {"ay_window_m_s2", {k.ay_min, k.ay_max}},
+          {"samples", k.samples},
+          {"ay_reached_m_s2", k.ay_reached},
+          {"wheelbase_m", k.wheelbase},
+          {"overall_steering_ratio", k.overall_ratio},
+          {"understeer_gradient_deg_per_g", k.understeer_gradient_sw * dg},
+          {"understeer_gradient_road_wheels_deg_per_g", k.understeer_gradient * dg},
+          {"steering_wheel_angle_gradient_deg_per_g", k.steer_gradient * dg},
+          {"roll_gradient_deg_per_g", k.roll_gradient * dg},
+          {"sideslip_gradient_deg_per_g", k.sideslip_gradient * dg},
+          {"description", "least-squares slopes over the a_y window: understeer gradient d(steering-wheel angle / overall "
+                          "ratio - L/R)/d a_y (ISO 4138), the same from the road wheels' mean steer angles (front minus "
+                          "rear axle), roll of the sprung mass, sideslip at the centre of mass"}};
+      out["bicycle_model"] = {
+          {"front_tires", b.front_tires},
+          {"rear_tires", b.rear_tires},
+          {"front_axle_load_N", b.front_load},
+          {"rear_axle_load_N", b.rear_load},
+          {"front_cornering_stiffness_N_per_rad", b.front_cornering_stiffness},
+          {"rear_cornering_stiffness_N_per_rad", b.rear_cornering_stiffness},
+          {"understeer_gradient_deg_per_g", b.understeer_gradient * dg},
+          {"front_aligning_stiffness_N_m_per_rad", b.front_aligning_stiffness},
+          {"rear_aligning_stiffness_N_m_per_rad", b.rear_aligning_stiffness},
+          {"understeer_gradient_with_aligning_moments_deg_per_g", b.understeer_gradient_aligning * dg},
+          {"description", "linear bicycle model of the same vehicle: (W_f/C_f - W_r/C_r)/g, static axle loads and the "
+                          "tires' cornering stiffness dFy/dalpha at their static load and camber; and with the tires' aligning "
+                          "moments in the yaw balance (aligning stiffness -dMz/dalpha, pneumatic trails)"}};
     }
     std::printf("%s\n", out.dump(1).c_str());
   });

@@ -148,7 +148,7 @@ void coachStudy(const std::string& model_file, const std::string& maneuver_dir, 
                 ev.grip.value, ev.contact.value);
     printRanking("   ranking (paper Table 2): " + std::to_string(sens.params.size()) +
                      " design parameters by maximum absolute position sensitivity, direct differentiation",
-                 rankParameters(m, sens));
+                 rankParameters(m, sens), RankingExtras{ev.params, ev.objective.gradient_normalised, ev.objective.name});
   }
 }
 

@@ -23,6 +23,7 @@ void registerSensitivity(CLI::App& app);
 void registerEvaluate(CLI::App& app);
 void registerFdStudy(CLI::App& app);
 void registerTire(CLI::App& app);
+void registerKinematics(CLI::App& app);  // cmd_kinematics.cpp: suspension kinematic curves
 void registerRun(CLI::App& app);
 void registerGui(CLI::App& app);  // cmd_gui.cpp: starts camber-gui
 void registerRender(CLI::App& app);  // cmd_render.cpp: the 3D scene off screen to PNG
@@ -40,6 +41,12 @@ std::string runBatch(const std::string& project, const std::string& out, int job
 nlohmann::json renderFrames(const Project& p, const std::string& dir);
 
 // The ranking of the paper's Table 2 as a printed table (cmd_sensitivity.cpp).
-void printRanking(const std::string& title, const std::vector<RankEntry>& rank);
+// Printed beside a ranking: the maneuver's objective and its normalised gradient per parameter.
+struct RankingExtras {
+  std::vector<int> params;
+  std::vector<double> objective_gradient;  // d objective / d b̃, in the order of params
+  std::string objective_name;
+};
+void printRanking(const std::string& title, const std::vector<RankEntry>& rank, const RankingExtras& extra = {});
 
 }  // namespace camber::app

@@ -209,6 +209,26 @@ std::vector<Case> catalogue() {
       maneuverCase("steer t0 after the end", kSteer, [](Json& j) { j["steering"]["t0"] = 9.0; }, {"man.json", "/steering/t0"}),
       maneuverCase("maneuver unknown key", kSteer, [](Json& j) { j["wind"] = 3; }, {"man.json", "wind"}),
       maneuverCase("maneuver rtol text", kSteer, [](Json& j) { j["integrator"]["rtol"] = "fine"; }, {"man.json", "/integrator/rtol"}),
+      maneuverCase("tire relaxation not a boolean", kSteer, [](Json& j) { j["tires"] = {{"relaxation", "on"}}; },
+                   {"man.json", "/tires/relaxation", "true or false"}),
+      maneuverCase("tires unknown key", kSteer, [](Json& j) { j["tires"] = {{"relaxation", true}, {"sigma", 0.5}}; },
+                   {"man.json", "/tires", "sigma"}),
+      maneuverCase("analysis on a step steer", kSteer, [](Json& j) { j["analysis"] = {{"ay_min", 0.5}}; },
+                   {"man.json", "/analysis", "steady_state"}),
+      maneuverCase("steady state without speed", kSteer,
+                   [](Json& j) {
+                     j["type"] = "steady_state";
+                     j.erase("transient");
+                     j["speed"] = 0;
+                   },
+                   {"man.json", "/speed", "positive"}),
+      maneuverCase("steady state a_y window reversed", kSteer,
+                   [](Json& j) {
+                     j["type"] = "steady_state";
+                     j.erase("transient");
+                     j["analysis"] = {{"ay_min", 2.0}, {"ay_max", 1.0}};
+                   },
+                   {"man.json", "/analysis", "ay_min < ay_max"}),
       {"speed 1e308: numerical failure", [](const fs::path& d) {
          Json j = readJson(kSteer);
          j["speed"] = 1e308;

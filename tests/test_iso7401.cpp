@@ -82,6 +82,7 @@ TEST(Iso7401, CoachSteeringWheelInput) {
   const Maneuver wheel = loadManeuver(path("models/maneuvers/step-steer-wheel.json"));
   Maneuver actuator = loadManeuver(path("models/maneuvers/step-steer.json"));
   actuator.dt_out = wheel.dt_out;
+  actuator.tire_relaxation = wheel.tire_relaxation;  // the ISO maneuver relaxes the tires
   const SimulationResult rw = simulate(applyManeuver(coach, wheel), maneuverOptions(wheel));
   const SimulationResult ra = simulate(applyManeuver(coach, actuator), maneuverOptions(actuator));
   const auto& aw = test::channel(rw, "vehicle.ay");

@@ -144,6 +144,32 @@ TEST(Project, BadInputsAreRefusedWithPointerAndExpectation) {
   j = minimal(); j["studies"][0] = {{"kind", "sweep"}, {"starts", 3}}; expectRefused(j, {"/studies/0/starts", "unknown member"});
   j = minimal(); j["studies"][0] = {{"kind", "multistart"}, {"global", "MLSL"}}; expectRefused(j, {"/studies/0/global", "ISRES"});
   j = minimal(); j["outputs"] = {{"figures", "yes"}};   expectRefused(j, {"/outputs/figures", "true or false"});
+  j = minimal(); j["studies"][0] = {{"kind", "sensitivity"}, {"rank_by", "channels"}};
+  expectRefused(j, {"/studies/0/rank_by", "coordinates"});
+  j = minimal(); j["studies"][0] = {{"kind", "sensitivity"}, {"rank_by", nlohmann::json::array()}};
+  expectRefused(j, {"/studies/0/rank_by", "non-empty list"});
+  j = minimal(); j["studies"][0] = {{"kind", "sensitivity"}, {"rank_by", {"vehicle.cg.ay", ""}}};
+  expectRefused(j, {"/studies/0/rank_by/1", "channel name or pattern"});
+  j = minimal(); j["studies"][0] = {{"kind", "sensitivity"}, {"measure", "delta"}};
+  expectRefused(j, {"/studies/0/measure", "raw, change"});
+  j = minimal(); j["studies"][0] = {{"kind", "sweep"}, {"rank_by", {"vehicle.ay"}}};
+  expectRefused(j, {"/studies/0/rank_by", "unknown member"});
+}
+
+// A sensitivity study's ranking on chosen channels, by the change from t = 0: parsed, and a
+// pattern that matches no channel of the run is refused at the study with the project's pointer.
+TEST(Project, SensitivityStudyRanksOnChosenChannels) {
+  nlohmann::json j = minimal();
+  j["studies"][0] = {{"kind", "sensitivity"}, {"rank_by", {"vehicle.cg.ay", "tire.*.fz"}}, {"measure", "change"}};
+  const Project p = loadProject(write(j));
+  ASSERT_EQ(p.studies.size(), 1u);
+  EXPECT_EQ(p.studies[0].rank_by, (std::vector<std::string>{"vehicle.cg.ay", "tire.*.fz"}));
+  EXPECT_EQ(p.studies[0].measure, "change");
+  j["studies"][0]["measure"] = "raw";
+  j["studies"][0]["rank_by"] = "coordinates";
+  const Project q = loadProject(write(j));
+  EXPECT_TRUE(q.studies[0].rank_by.empty());
+  EXPECT_EQ(q.studies[0].measure, "raw");
 }
 
 TEST(Project, NumberTooLargeForADoubleIsAnInputError) {

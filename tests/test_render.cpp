@@ -143,6 +143,35 @@ TEST(RenderScene, CoachRolesWheelsAndBumps) {
   EXPECT_NEAR(1.0 / s.force_scale, 20000.0, 1e-6);  // 1 m = 20 kN for the 17 t coach
 }
 
+// A random road (ISO 8608) is drawn where the wheels run: inside the tracks' band the mesh is the
+// contact's surface, beyond it the drawing fades to the flat ground.
+TEST(RenderScene, RandomRoadProfileIsDrawn) {
+  const Maneuver man = loadManeuver(kSource + "/models/maneuvers/random-road-b.json");
+  const Model m = applyManeuver(loadModel(kCoach), man);
+  ASSERT_TRUE(m.road.profile);
+  const Scene s = buildScene(m);
+  const double band = m.road.profile->spec().half_track + 1.0, rms = m.road.profile->rms();
+  size_t inside = 0;
+  double hmin = 0, hmax = 0;
+  for (const Vertex& v : s.road.vertices) {
+    const double x = v.position[0], y = v.position[1], z = v.position[2];
+    if (std::abs(y) <= band) {
+      EXPECT_NEAR(z, m.road.height(x, y), 1e-6) << x << " " << y;  // float vertices
+      if (x > m.road.profile->x0() + 10 && x < m.road.profile->x1() - 10) {
+        ++inside;
+        hmin = std::min(hmin, z);
+        hmax = std::max(hmax, z);
+      }
+    } else if (std::abs(y) >= band + 1.0) {
+      EXPECT_EQ(z, 0.0f) << x << " " << y;
+    }
+  }
+  // Sampled at an eighth of the shortest wavelength over 180 m, 17 rows across the band.
+  EXPECT_GT(inside, 180.0 * 8 * m.road.profile->spec().n_max * 17 * 0.9);
+  EXPECT_GT(hmax, 2.0 * rms);
+  EXPECT_LT(hmin, -2.0 * rms);
+}
+
 TEST(RenderScene, PosesComeFromTheEngineKinematics) {
   const CoachRun& c = coach();
   const Scene s = buildScene(c.model, &c.result);

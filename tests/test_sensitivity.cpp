@@ -193,6 +193,25 @@ TEST(Sensitivity, CoachMeasuringPointsMatchFiniteDifferences) {
                                 3e-3, 1e-4);
 }
 
+// The tires' relaxation states (step-steer-wheel.json relaxes the tires) enter the sensitivity
+// equations like any other state: the front tire's transient slip angle, a_y and roll.
+TEST(Sensitivity, CoachWithTireRelaxationMatchesFiniteDifferences) {
+  coachAgainstFiniteDifferences("step-steer-wheel", 1.6, "k_stab_f", {"tire.fl.alpha", "vehicle.cg.ay", "q.chassis.roll"},
+                                3e-3, 1e-4);
+}
+
+// Force elements' lengths and forces and the tires' aligning moments (the outputs a chassis
+// engineer ranks on) take the same AD path: the front bar's torque, a front damper's force and
+// a front air spring's length, the front-left tire's Mz.
+TEST(Sensitivity, CoachForceElementsAndAligningMomentMatchFiniteDifferences) {
+  coachAgainstFiniteDifferences("step-steer", 1.6, "k_stab_f", {"force.stab_f.force", "force.spring_fl.length", "tire.fl.mz"},
+                                3e-3, 1e-4);
+  // The damper's force against its own low-speed rebound coefficient (against k_stab_f its
+  // derivative is 3e-3 N per N m/rad, and the differences scatter by 2e-4 of that).
+  coachAgainstFiniteDifferences("step-steer", 1.6, "c1_f", {"force.damper_fl.force", "force.damper_rl_front.force"}, 3e-3,
+                                1e-4);
+}
+
 }  // namespace
 }  // namespace camber
 

@@ -185,11 +185,20 @@ S forwardSpeed(const Data<S>& d, int body) {
 
 // Pacejka tire on a spinning wheel body: rigid-disk contact with the road, slips from the
 // wheel-centre velocity and spin rate, PAC2002 forces and moments applied at the contact point.
+// With relaxation (ForceElement::relaxation) the Magic Formula sees the transient slips α', κ'
+// (states xc[state], xc[state + 1]) of the first-order model σ dα'/dt + |V_x| α' = |V_x| α
+// (the same for κ), σ the PAC2002 relaxation lengths at the current load and camber
+// (pac2002RelaxationLengths); out of contact the transient slips hold their values. The report's
+// slips are then the transient ones.
 template <class S>
 void tireForces(Data<S>& d, size_t k) {
   const ForceElement& e = d.model->forces[k];
   const TireProperties& tp = *e.tire;
   TireReport<S>& rep = d.tires[k];
+  if (e.state >= 0) {
+    d.xc_dot(e.state) = S(0);
+    d.xc_dot(e.state + 1) = S(0);
+  }
   const int n = detail::nodeOf(d, e.body_a);
   const Vec3<S> C = detail::bodyPoint(d, e.body_a, e.pa);
   const Vec3<S> a = detail::bodyVector(d, e.body_a, e.axis);
@@ -205,13 +214,25 @@ void tireForces(Data<S>& d, size_t k) {
   if (value(fz) <= 0) return;
   const S re = effectiveRollingRadius(tp, g.depth);
   const SlipState<S> sl = slipState(g, v, S(w.dot(a)), re);
-  const TireForces<S> f = pac2002Forces<S>(tp, fz, sl.kappa, sl.alpha, g.gamma, sl.vx, d.model->road.mu, e.side);
+  S kappa = sl.kappa, alpha = sl.alpha;
+  if (e.state >= 0) {
+    RelaxationLengths<S> sigma = pac2002RelaxationLengths(tp, fz, g.gamma);
+    // Near zero load both lengths vanish with Fz: kept at 1 mm (a rate of |V_x| / 1 mm).
+    if (value(sigma.alpha) < 1e-3) sigma.alpha = S(1e-3);
+    if (value(sigma.kappa) < 1e-3) sigma.kappa = S(1e-3);
+    const S speed = pac2002_detail::absOf(sl.vx);
+    alpha = d.xc(e.state);
+    kappa = d.xc(e.state + 1);
+    d.xc_dot(e.state) = speed / sigma.alpha * (sl.alpha - alpha);
+    d.xc_dot(e.state + 1) = speed / sigma.kappa * (sl.kappa - kappa);
+  }
+  const TireForces<S> f = pac2002Forces<S>(tp, fz, kappa, alpha, g.gamma, sl.vx, d.model->road.mu, e.side);
   const TireWrench<S> wr = tireWrenchWorld(g, f);
   detail::addPointForce(d, e.body_a, Vec3<S>(g.point), Vec3<S>(wr.force));
   detail::addTorque(d, e.body_a, Vec3<S>(wr.moment));
   rep.fx = f.fx; rep.fy = f.fy; rep.fz = f.fz; rep.mx = f.mx; rep.my = f.my; rep.mz = f.mz;
-  rep.kappa = sl.kappa;
-  rep.alpha = sl.alpha;
+  rep.kappa = kappa;
+  rep.alpha = alpha;
   rep.contact = true;
 }
 
@@ -295,6 +316,23 @@ void computeForces(Data<S>& d) {
       }
     }
   }
+}
+
+// The channels force.<name>.length and .force of element k when it has a length (springs,
+// dampers, bars, joint springs; not tires and applied or drive loads): add(name, unit, value)
+// with `name` a callable. Shared by the recorded channels and their sensitivities.
+template <class S, class Add>
+void elementChannels(const Data<S>& d, size_t k, Add& add) {
+  const Model& m = *d.model;
+  const ForceElement& fe = m.forces[k];
+  using K = ForceElement::Kind;
+  if (fe.kind == K::Tire || fe.kind == K::AppliedForce || fe.kind == K::AppliedTorque || fe.kind == K::DriveTorque)
+    return;
+  const ElementState<S> st = elementState(d, k);
+  const bool lin = fe.kind == K::PointSpringDamper ||
+                   (fe.kind == K::JointSpringDamper && m.nodes[static_cast<size_t>(fe.coord)].kind == Node::Kind::Prismatic);
+  add([&] { return "force." + fe.name + ".length"; }, lin ? "m" : "rad", st.length);
+  add([&] { return "force." + fe.name + ".force"; }, lin ? "N" : "N m", st.force);
 }
 
 template <class S>

@@ -173,15 +173,7 @@ void ChannelRecorder::visit(const Data<double>& d, Add&& add) const {
       add(tire("camber"), "rad", t.gamma); add(tire("grip"), "-", tireGrip(m, e, t));
       continue;
     }
-    if (fe.kind == ForceElement::Kind::AppliedForce || fe.kind == ForceElement::Kind::AppliedTorque ||
-        fe.kind == ForceElement::Kind::DriveTorque)
-      continue;
-    const ElementState<double> st = elementState(d, e);
-    const bool lin = fe.kind == ForceElement::Kind::PointSpringDamper ||
-                     (fe.kind == ForceElement::Kind::JointSpringDamper &&
-                      m.nodes[static_cast<size_t>(fe.coord)].kind == Node::Kind::Prismatic);
-    add([&] { return "force." + fe.name + ".length"; }, lin ? "m" : "rad", st.length);
-    add([&] { return "force." + fe.name + ".force"; }, lin ? "N" : "N m", st.force);
+    elementChannels(d, e, add);
   }
   // Total linear and angular momentum (about the ground origin), ground axes.
   Vec6<double> H = Vec6<double>::Zero();

@@ -1,5 +1,7 @@
 #include "engine/io/model_loader.hpp"
 
+#include "engine/tires/pac2002.hpp"
+
 #include "engine/io/atomic_file.hpp"
 
 #include <algorithm>
@@ -226,6 +228,7 @@ class Builder {
       if (m_.controllers[c].outputs.empty())
         throw InputError(m_.file, "/controllers/" + std::to_string(c),
                          "controller \"" + m_.controllers[c].name + "\" drives no wheel (add a drive_torque force naming it)");
+    m_.indexTireStates();
     return std::move(m_);
   }
 
@@ -663,7 +666,7 @@ class Builder {
         if (axes != "ground" && axes != "body") f["axes"].fail("expected \"ground\" or \"body\"");
         e.body_axes = axes == "body";
       } else if (type == "tire") {
-        f.allowKeys({"name", "type", "body", "center", "axis", "side", "property_file", "description"});
+        f.allowKeys({"name", "type", "body", "center", "axis", "side", "property_file", "relaxation", "description"});
         e.kind = ForceElement::Kind::Tire;
         e.body_a = bodyRef(f["body"]);
         if (e.body_a < 0) f["body"].fail("a tire needs a wheel body, not ground");
@@ -678,6 +681,12 @@ class Builder {
           e.tire = std::make_shared<const TireProperties>(loadTirFile(tir));
         } catch (const InputError& err) {
           f["property_file"].fail(std::string("cannot use the tire property file: ") + err.what());
+        }
+        if (f.has("relaxation")) {
+          e.relaxation = f["relaxation"].boolean();
+          if (e.relaxation && !hasRelaxationLengths(*e.tire))
+            f["relaxation"].fail("the tire property file " + tir.string() +
+                                 " gives no relaxation lengths (PTX1 and PTY1 must be positive)");
         }
       } else if (type == "drive_torque") {
         f.allowKeys({"name", "type", "controller", "wheel", "carrier", "axis", "description"});

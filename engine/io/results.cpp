@@ -34,6 +34,15 @@ void appendCsvNumber(std::string& row, double v, int digits) {
   row.append(buf, res.ptr);
 }
 
+void writeUnitsSidecar(const std::string& csv_path, const std::vector<std::string>& names,
+                       const std::vector<std::string>& units) {
+  nlohmann::json u = {{"format", "camber-units/1"}, {"file", std::filesystem::path(csv_path).filename().string()},
+                      {"columns", nlohmann::json::array()}};
+  for (size_t c = 0; c < names.size(); ++c) u["columns"].push_back({{"name", names[c]}, {"unit", units.at(c)}});
+  const std::string side = csv_path.substr(0, csv_path.size() - 4) + ".units.json";
+  writeFileAtomically(side, [&](std::ostream& os) { os << u.dump(1) << '\n'; });
+}
+
 void writeResultsJson(const std::string& path, const Model& m, const SimulationResult& r) {
   nlohmann::json j;
   j["model"] = m.name;
@@ -60,12 +69,12 @@ void writeResults(const std::string& path, const Model& m, const SimulationResul
   };
   if (ends(".csv")) {
     writeResultsCsv(path, r);
-    // The units of the columns, for programs (the CSV header holds names only): X.units.json.
-    nlohmann::json u = {{"format", "camber-units/1"}, {"file", std::filesystem::path(path).filename().string()},
-                        {"columns", nlohmann::json::array()}};
-    for (const Channel& c : r.channels) u["columns"].push_back({{"name", c.name}, {"unit", c.unit}});
-    const std::string side = path.substr(0, path.size() - 4) + ".units.json";
-    writeFileAtomically(side, [&](std::ostream& os) { os << u.dump(1) << '\n'; });
+    std::vector<std::string> names, units;
+    for (const Channel& c : r.channels) {
+      names.push_back(c.name);
+      units.push_back(c.unit);
+    }
+    writeUnitsSidecar(path, names, units);
   } else if (ends(".json")) writeResultsJson(path, m, r);
   else throw InputError(path, "--out", "output file must end in .csv or .json");
 }

@@ -3,6 +3,7 @@
 #include "engine/core/errors.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_loader.hpp"
+#include "engine/tires/pac2002.hpp"
 
 namespace camber {
 
@@ -14,7 +15,7 @@ Maneuver loadManeuver(const std::string& path) { return parseManeuver(JsonIn::pa
 Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const std::string& pointer) {
   const JsonIn j(doc, path, pointer);
   j.allowKeys({"name", "description", "type", "speed", "t_end", "dt_out", "steering", "transient", "road",
-               "bumps", "integrator", "comfort"});
+               "bumps", "integrator", "comfort", "analysis", "tires"});
   Maneuver m;
   m.file = path;
   m.name = j.has("name") ? j["name"].string() : path;
@@ -22,12 +23,18 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
   if (type == "step_steer") m.kind = Maneuver::Kind::StepSteer;
   else if (type == "speed_bumps") m.kind = Maneuver::Kind::SpeedBumps;
   else if (type == "straight") m.kind = Maneuver::Kind::Straight;
-  else j["type"].fail("unknown maneuver type \"" + type + "\" (expected step_steer, speed_bumps or straight)");
+  else if (type == "steady_state") m.kind = Maneuver::Kind::SteadyState;
+  else j["type"].fail("unknown maneuver type \"" + type + "\" (expected step_steer, speed_bumps, straight or steady_state)");
   m.speed = j["speed"].number();
   if (m.speed < 0) j["speed"].fail("speed must not be negative [m/s]");
   m.t_end = j["t_end"].positive();
   m.dt_out = j.has("dt_out") ? j["dt_out"].positive() : 0.01;
   if (j.has("road")) m.road = parseRoadJson(j["road"].json(), path, pointer + "/road");
+  if (j.has("tires")) {
+    const JsonIn tj = j["tires"];
+    tj.allowKeys({"relaxation", "description"});
+    m.tire_relaxation = tj["relaxation"].boolean() ? 1 : 0;
+  }
   if (j.has("integrator")) {
     const JsonIn in = j["integrator"];
     in.allowKeys({"rtol", "atol", "max_step"});
@@ -35,7 +42,8 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
     if (in.has("atol")) m.integrator.atol = in["atol"].positive();
     if (in.has("max_step")) m.integrator.max_step = in["max_step"].positive();
   }
-  if (m.kind == Maneuver::Kind::StepSteer) {
+  const bool steered = m.kind == Maneuver::Kind::StepSteer || m.kind == Maneuver::Kind::SteadyState;
+  if (steered) {
     const JsonIn s = j["steering"];
     s.allowKeys({"t0", "rate", "amplitude", "wheel_rate", "wheel_amplitude", "description"});
     m.steer_t0 = s["t0"].number();
@@ -46,8 +54,24 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
     const char* amp = m.steer_wheel ? "wheel_amplitude" : "amplitude";
     m.steer_rate = s[m.steer_wheel ? "wheel_rate" : "rate"].positive();
     m.steer_amplitude = s[amp].number();
-    if (m.steer_amplitude == 0) s[amp].fail("a step steer needs a non-zero amplitude [rad]");
+    if (m.steer_amplitude == 0) s[amp].fail("the steering input needs a non-zero amplitude [rad]");
     if (m.steer_t0 < 0 || m.steer_t0 >= m.t_end) s["t0"].fail("the steering input must start inside [0, t_end)");
+  }
+  if (m.kind == Maneuver::Kind::SteadyState) {
+    if (!(m.speed > 0)) j["speed"].fail("steady-state circular driving needs a positive speed [m/s]");
+    if (j.has("transient")) j["transient"].fail("a steady-state run has no transient interval (that is a step steer's)");
+    if (j.has("analysis")) {
+      const JsonIn a = j["analysis"];
+      a.allowKeys({"ay_min", "ay_max", "description"});
+      if (a.has("ay_min")) m.ay_min = a["ay_min"].number();
+      if (a.has("ay_max")) m.ay_max = a["ay_max"].positive();
+      if (!(m.ay_min >= 0) || !(m.ay_max > m.ay_min))
+        a.fail("the lateral-acceleration window needs 0 <= ay_min < ay_max [m/s²]");
+    }
+  } else if (j.has("analysis")) {
+    j["analysis"].fail("\"analysis\" (the a_y window of the ISO 4138 gradients) belongs to steady_state runs");
+  }
+  if (m.kind == Maneuver::Kind::StepSteer) {
     const JsonIn tr = j["transient"];
     tr.allowKeys({"t0", "t1"});
     m.transient_t0 = tr["t0"].number();
@@ -76,8 +100,9 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
   if (j.has("comfort")) {
     const JsonIn c = j["comfort"];
     m.comfort.given = true;
-    if (m.kind == Maneuver::Kind::StepSteer)
-      c.fail("a step steer's objective is handling; \"comfort\" belongs to speed_bumps and straight runs");
+    if (m.kind == Maneuver::Kind::StepSteer || m.kind == Maneuver::Kind::SteadyState)
+      c.fail(std::string("a ") + (m.kind == Maneuver::Kind::StepSteer ? "step steer's objective is handling" : "steady-state run's objective is the understeer gradient") +
+             "; \"comfort\" belongs to speed_bumps and straight runs");
     c.allowKeys({"measure", "point", "axis", "description"});
     const std::string measure = c["measure"].string();
     if (measure == "paper") m.comfort.measure = Maneuver::Comfort::Measure::Paper;
@@ -100,6 +125,7 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
 
 std::string Maneuver::objective() const {
   if (kind == Kind::StepSteer) return "handling";
+  if (kind == Kind::SteadyState) return "understeer";
   if (kind == Kind::SpeedBumps || comfort.given) return "comfort";
   return "";
 }
@@ -110,9 +136,20 @@ Model applyManeuver(const Model& vehicle, const Maneuver& man) {
     throw InputError(m.file, "/vehicle", "a maneuver needs a vehicle model (a \"vehicle\" block naming the bodywork)");
   m.road = man.road;
   for (SpeedController& c : m.controllers) c.target = Real{man.speed, -1};
-  if (man.kind == Maneuver::Kind::StepSteer) {
+  if (man.tire_relaxation >= 0) {
+    for (ForceElement& e : m.forces) {
+      if (e.kind != ForceElement::Kind::Tire) continue;
+      e.relaxation = man.tire_relaxation == 1;
+      if (e.relaxation && !hasRelaxationLengths(*e.tire))
+        throw InputError(man.file, "/tires/relaxation",
+                         "the tire \"" + e.name + "\" of " + m.file +
+                             " has no relaxation lengths in its property file (PTX1 and PTY1 must be positive)");
+    }
+    m.indexTireStates();
+  }
+  if (man.kind == Maneuver::Kind::StepSteer || man.kind == Maneuver::Kind::SteadyState) {
     if (m.vehicle.steering_coord < 0)
-      throw InputError(m.file, "/vehicle/steering", "a step steer needs the steering coordinate of the vehicle");
+      throw InputError(m.file, "/vehicle/steering", "a steered maneuver needs the steering coordinate of the vehicle");
     Driver& dr = m.drivers[static_cast<size_t>(m.driven[static_cast<size_t>(m.vehicle.steering_coord)])];
     dr.f = TimeFunction{};
     dr.f.kind = TimeFunction::Kind::Ramp;
@@ -127,6 +164,13 @@ Model applyManeuver(const Model& vehicle, const Maneuver& man) {
     dr.f.b = Real{amplitude, -1};
     dr.f.t0 = Real{man.steer_t0, -1};
     dr.f.duration = Real{std::abs(man.steer_amplitude) / man.steer_rate, -1};
+    if (man.kind == Maneuver::Kind::SteadyState) {
+      // A linear ramp at constant rate (the response's lag is then a constant offset).
+      dr.f = TimeFunction{};
+      dr.f.kind = TimeFunction::Kind::Table;
+      dr.f.times = {man.steer_t0, man.steer_t0 + std::abs(man.steer_amplitude) / man.steer_rate};
+      dr.f.values = {0.0, amplitude};
+    }
   }
   return m;
 }

@@ -11,7 +11,9 @@
 namespace camber {
 
 struct Maneuver {
-  enum class Kind { StepSteer, SpeedBumps, Straight } kind = Kind::Straight;
+  // SteadyState: ISO 4138 steady-state circular driving, constant-speed method (the steering
+  // ramps linearly and slowly from t0 at `rate` to `amplitude`; engine/maneuvers/iso4138.hpp).
+  enum class Kind { StepSteer, SpeedBumps, Straight, SteadyState } kind = Kind::Straight;
   std::string name, file;
   double speed = 0.0;          // target forward speed [m/s]
   double t_end = 5.0, dt_out = 0.01;
@@ -21,7 +23,11 @@ struct Maneuver {
   // steering_ratio to drive the actuator (`steering.wheel_amplitude`, `.wheel_rate`).
   bool steer_wheel = false;
   double transient_t0 = 0.0, transient_t1 = 0.0;  // handling objective interval [s]
+  double ay_min = 0.5, ay_max = 2.0;  // steady state: the a_y window of the gradients [m/s²]
   Road road;
+  // "tires": {"relaxation": true|false}: first-order tire relaxation on every tire of the vehicle
+  // (on by default in the ISO transient maneuvers), or off; -1: as the model file has it.
+  int tire_relaxation = -1;
   IntegratorOptions integrator;
   // The comfort objective of a bump or straight run (docs/maneuvers.md, "comfort"): the paper's
   // ψc of the bodywork's vertical acceleration (default), or after ISO 2631-1 the weighted r.m.s.
@@ -34,7 +40,8 @@ struct Maneuver {
     bool given = false; // the file has a "comfort" block (a straight run has an objective only then)
   } comfort;
   // The objective this maneuver defines: "handling" (step steer), "comfort" (bumps; a straight
-  // run with a "comfort" block), or "" (a straight run without one).
+  // run with a "comfort" block), "understeer" (steady state: the ISO 4138 understeer gradient),
+  // or "" (a straight run without a comfort block).
   std::string objective() const;
 };
 

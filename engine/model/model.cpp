@@ -49,4 +49,22 @@ void prepareSpline(TimeFunction& fn) {
   }
 }
 
+int Model::extraStates() const {
+  int n = static_cast<int>(controllers.size());
+  for (const ForceElement& e : forces)
+    if (e.kind == ForceElement::Kind::Tire && e.relaxation) n += 2;
+  return n;
+}
+
+void Model::indexTireStates() {
+  int k = static_cast<int>(controllers.size());
+  for (ForceElement& e : forces) {
+    e.state = -1;
+    if (e.kind == ForceElement::Kind::Tire && e.relaxation) {
+      e.state = k;
+      k += 2;
+    }
+  }
+}
+
 }  // namespace camber

@@ -141,6 +141,10 @@ struct ForceElement {
   // Tire: wheel centre and spin axis (reference), side, properties.
   std::shared_ptr<const TireProperties> tire;
   TireSide side = TireSide::Left;
+  // Tire: first-order relaxation of the slips (transient slip, engine/forces/force_elements.hpp):
+  // two states in Data::xc from index `state` on (α', then κ'); -1 without (Model::indexTireStates).
+  bool relaxation = false;
+  int state = -1;
   int controller = -1;                     // DriveTorque: which controller
   int coord = -1;                          // JointSpringDamper
   TimeFunction fx, fy, fz;                 // applied load components, ground axes
@@ -199,6 +203,11 @@ struct Model {
   std::vector<MeasuringPoint> points;
 
   int nq() const { return static_cast<int>(nodes.size()); }
+  // States besides the coordinates and rates (Data::xc): each controller's integral, then two
+  // per tire with relaxation. indexTireStates() numbers the tires' after any change of
+  // ForceElement::relaxation.
+  int extraStates() const;
+  void indexTireStates();
   int ncons() const { return static_cast<int>(rows.size()); }
   int findBody(const std::string& n) const;
   int findParameter(const std::string& n) const;

@@ -35,8 +35,8 @@ Data<S>::Data(const Model& m) : model(&m) {
   Qjoint = VecX<S>::Zero(ni);
   tires.assign(m.forces.size(), TireReport<S>{});
   const Eigen::Index nc = static_cast<Eigen::Index>(m.controllers.size());
-  xc = VecX<S>::Zero(nc);
-  xc_dot = VecX<S>::Zero(nc);
+  xc = VecX<S>::Zero(m.extraStates());
+  xc_dot = VecX<S>::Zero(m.extraStates());
   controller_torque = VecX<S>::Zero(nc);
   phi = VecX<S>::Zero(mc);
   phi_bias = VecX<S>::Zero(mc);

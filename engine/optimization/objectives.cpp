@@ -6,6 +6,8 @@
 
 #include "engine/core/errors.hpp"
 #include "engine/optimization/iso2631.hpp"
+#include "engine/core/forward_ad.hpp"
+#include "engine/tires/pac2002.hpp"
 
 namespace camber {
 namespace {
@@ -54,6 +56,128 @@ void aggregate(Criterion& c, const std::vector<double>& g, const std::vector<std
   }
 }
 
+// ISO 4138 constant-speed steady state: the gradients, the understeer objective K' with its
+// exact gradient, and the bicycle model of the same vehicle.
+void steadyState(const Model& m, const Maneuver& man, const SimulationResult& run, const SensitivityResult* sens,
+                 Evaluation& ev) {
+  if (m.vehicle.steering_coord < 0 || !(m.vehicle.steering_ratio > 0))
+    throw InputError(m.file, "/vehicle/steering_ratio",
+                     "ISO 4138 reads the steering-wheel angle: the vehicle needs its steering coordinate and steering_ratio");
+  // Axles by the wheel centres' x at the start (straight running along x).
+  struct TireAt {
+    const ForceElement* e;
+    double x;
+  };
+  std::vector<TireAt> tires;
+  double xmax = -1e300;
+  for (const ForceElement& e : m.forces) {
+    if (e.kind != ForceElement::Kind::Tire) continue;
+    const double x = channelOf(run, "pos." + m.bodies[static_cast<size_t>(e.body_a)].name + ".x").front();
+    tires.push_back({&e, x});
+    xmax = std::max(xmax, x);
+  }
+  Evaluation::Bicycle& bi = ev.bicycle;
+  double xf = 0, xr = 0;
+  for (const TireAt& ta : tires) {
+    const bool front = ta.x > xmax - 0.5;
+    (front ? bi.front_tires : bi.rear_tires).push_back(ta.e->name);
+    (front ? xf : xr) += ta.x;
+    // dFy/dα and dMz/dα at the static load and camber, straight running (α = κ = 0), by forward
+    // AD of the same Magic Formula the run uses.
+    const double fz = channelOf(run, "tire." + ta.e->name + ".fz").front();
+    const double gamma = channelOf(run, "tire." + ta.e->name + ".camber").front();
+    const double vx0 = channelOf(run, "vehicle.cg.vx").front();
+    FwdNarrow alpha(0.0);
+    alpha.derivatives() = Eigen::Matrix<double, kForwardDirectionsNarrow, 1>::Unit(0);
+    const TireForces<FwdNarrow> f = pac2002Forces<FwdNarrow>(*ta.e->tire, FwdNarrow(fz), FwdNarrow(0.0), alpha,
+                                                             FwdNarrow(gamma), FwdNarrow(vx0), m.road.mu, ta.e->side);
+    const double c = f.fy.derivatives()(0), cm = f.mz.derivatives()(0);
+    (front ? bi.front_load : bi.rear_load) += fz;
+    (front ? bi.front_cornering_stiffness : bi.rear_cornering_stiffness) += std::abs(c);
+    (front ? bi.front_aligning_stiffness : bi.rear_aligning_stiffness) += c > 0 ? -cm : cm;
+  }
+  if (bi.front_tires.empty() || bi.rear_tires.empty())
+    throw InputError(m.file, "/forces", "ISO 4138 needs tires on a front and a rear axle (wheel centres more than 0.5 m apart in x)");
+  xf /= static_cast<double>(bi.front_tires.size());
+  xr /= static_cast<double>(bi.rear_tires.size());
+  const double L = xf - xr, g = 9.81;
+  bi.understeer_gradient = (bi.front_load / bi.front_cornering_stiffness - bi.rear_load / bi.rear_cornering_stiffness) / g;
+  {
+    const double mass = (bi.front_load + bi.rear_load) / g, b = L * bi.front_load / (bi.front_load + bi.rear_load);
+    const double a = L - b, Cf = bi.front_cornering_stiffness, Cr = bi.rear_cornering_stiffness;
+    const double Mf = bi.front_aligning_stiffness, Mr = bi.rear_aligning_stiffness;
+    bi.understeer_gradient_aligning = mass * (Cr * b + Mr - Cf * a + Mf) / (Cf * Cr * L + Cf * Mr - Cr * Mf);
+  }
+
+  // The channels of the analysis.
+  const size_t n = run.find("t")->values.size();
+  SteadyStateChannels c;
+  c.t = channelOf(run, "t");
+  c.ay = channelOf(run, "vehicle.cg.ay");
+  c.yaw_rate = channelOf(run, "vehicle.yaw_rate");
+  c.roll = channelOf(run, "vehicle.sprung.roll");
+  c.sideslip = channelOf(run, "vehicle.cg.sideslip");
+  const auto& vx = channelOf(run, "vehicle.cg.vx");
+  const auto& vy = channelOf(run, "vehicle.cg.vy");
+  c.speed.resize(n);
+  for (size_t k = 0; k < n; ++k) c.speed[k] = std::hypot(vx[k], vy[k]);
+  auto axleMean = [&](const std::vector<std::string>& names, auto&& get) {
+    std::vector<double> out(n, 0.0);
+    for (const std::string& tn : names) {
+      const auto& v = get("steer." + tn);
+      for (size_t k = 0; k < n; ++k) out[k] += v[k] / static_cast<double>(names.size());
+    }
+    return out;
+  };
+  auto runChannel = [&](const std::string& name) -> const std::vector<double>& { return channelOf(run, name); };
+  c.steer_front = axleMean(bi.front_tires, runChannel);
+  c.steer_rear = axleMean(bi.rear_tires, runChannel);
+  const std::string steer_ch = "q." + m.coordName(m.vehicle.steering_coord);
+  c.steer_wheel = channelOf(run, steer_ch);
+  for (double& s : c.steer_wheel) s *= m.vehicle.steering_ratio;
+  try {
+    ev.iso4138 = steadyStateMetrics(c, L, man.ay_min, man.ay_max);
+  } catch (const std::invalid_argument& e) {
+    throw NumericalError(c.t.back(), std::string("ISO 4138 analysis of ") + man.file + ": " + e.what() +
+                                         " (/analysis: ay_min, ay_max; /steering: a larger amplitude)");
+  }
+  ev.has_iso4138 = true;
+  const SteadyStateMetrics& k = ev.iso4138;
+  ev.objective.name = "understeer";
+  ev.objective.unit = "rad/(m/s^2)";
+  ev.objective.description = "ISO 4138 understeer gradient d(steering-wheel angle / overall ratio - L/R)/d a_y over " +
+                             formatNumber(man.ay_min) + " <= |a_y| <= " + formatNumber(man.ay_max) + " m/s^2";
+  ev.objective.value = k.understeer_gradient_sw;
+  if (!sens) return;
+  const std::vector<size_t> idx = steadyStateWindow(c, man.ay_min, man.ay_max);
+  const std::vector<double> y = understeerAngleSw(c, L, k.overall_ratio);
+  // The sample that defines the overall ratio (overallSteeringRatio's rule).
+  double top = 0;
+  for (double s : c.steer_wheel) top = std::max(top, std::abs(s));
+  size_t kr = 0;
+  while (std::abs(c.steer_wheel[kr]) <= 0.02 * top) ++kr;
+  for (size_t j = 0; j < ev.params.size(); ++j) {
+    auto sensChannel = [&](const std::string& name) -> const std::vector<double>& { return sensOf(*sens, j, name); };
+    const std::vector<double> dsf = axleMean(bi.front_tires, sensChannel);
+    const auto& day = sensOf(*sens, j, "vehicle.cg.ay");
+    const auto& dr = sensOf(*sens, j, "vehicle.yaw_rate");
+    const auto& dvx = sensOf(*sens, j, "vehicle.cg.vx");
+    const auto& dvy = sensOf(*sens, j, "vehicle.cg.vy");
+    const auto& dsw = sensOf(*sens, j, steer_ch);
+    const double i = k.overall_ratio;
+    // i = δ_sw / δ_f at sample kr.
+    const double di = (dsw[kr] * m.vehicle.steering_ratio) / c.steer_front[kr] -
+                      c.steer_wheel[kr] * dsf[kr] / (c.steer_front[kr] * c.steer_front[kr]);
+    std::vector<double> dy(n);
+    for (size_t q = 0; q < n; ++q) {
+      const double V = c.speed[q], dV = (vx[q] * dvx[q] + vy[q] * dvy[q]) / V;
+      dy[q] = dsw[q] * m.vehicle.steering_ratio / i - c.steer_wheel[q] * di / (i * i) -
+              L * (dr[q] / V - c.yaw_rate[q] * dV / (V * V));
+    }
+    ev.objective.gradient[j] = slopeDerivative(c.ay, y, day, dy, idx);
+  }
+}
+
 }  // namespace
 
 Evaluation evaluateRun(const Model& m, const Maneuver& man, const SimulationResult& run,
@@ -91,6 +215,8 @@ Evaluation evaluateRun(const Model& m, const Maneuver& man, const SimulationResu
         // A run too short for a steady state, or a response that never settles: no metrics.
       }
     }
+  } else if (man.kind == Maneuver::Kind::SteadyState) {
+    steadyState(m, man, run, sens, ev);
   } else if (man.comfort.measure != Maneuver::Comfort::Measure::Paper) {
     // ISO 2631-1 at a measuring point: the weighted signal of the point's acceleration, and of its
     // sensitivities through the same (linear) filter.

@@ -5,6 +5,9 @@
 //                      ∂ψh/∂b = -∫ ∂a_y/∂b dt (eq. 11);
 //   comfort (eq. 12)   ψc = sqrt(∫_0^T z̈² dt) over the bump run, z̈ the bodywork vertical
 //                      acceleration (vehicle.az), ∂ψc/∂b = (1/ψc) ∫ z̈ ∂z̈/∂b dt (eq. 13).
+//   understeer (ISO 4138, steady_state runs) K' = d(δ_sw / i - L / R) / d a_y, the least-squares
+//                      slope over the run's a_y window (iso4138.hpp), its gradient the derivative
+//                      of that slope over the same samples;
 //   or, when the maneuver's `comfort` block asks for it, ISO 2631-1 at a measuring point: the
 //   weighted r.m.s. a_w or the VDV of the point's Wk / Wd-weighted acceleration
 //   (engine/optimization/iso2631.hpp), gradients through the same linear filter.
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/maneuvers/iso4138.hpp"
 #include "engine/maneuvers/iso7401.hpp"
 #include "engine/maneuvers/maneuver.hpp"
 #include "engine/sensitivity/direct_differentiation.hpp"
@@ -45,6 +49,23 @@ struct Evaluation {
   // actuator's; a_y at the vehicle's centre of mass, the sprung mass's roll.
   bool has_iso7401 = false, steer_is_wheel = false;
   StepSteerMetrics iso7401;
+  // Steady-state runs: the ISO 4138 gradients (iso4138.hpp) and the linear bicycle model of the
+  // same vehicle (axles by the wheel centres' x: the front axle the tires within 0.5 m of the
+  // foremost, the rear axle all others).
+  bool has_iso4138 = false;
+  SteadyStateMetrics iso4138;
+  struct Bicycle {
+    std::vector<std::string> front_tires, rear_tires;
+    double front_load = 0, rear_load = 0;  // [N] static axle loads
+    double front_cornering_stiffness = 0, rear_cornering_stiffness = 0;  // [N/rad] sums of dFy/dα
+    double understeer_gradient = 0;  // [rad/(m/s²)] (W_f / C_f - W_r / C_r) / g
+    // With the tires' aligning moments (pneumatic trails) in the yaw balance: C_M = the axle's
+    // aligning stiffness, -dMz/dα per unit of its cornering force's sign [N m/rad];
+    // K = m (C_r b + C_Mr - C_f a + C_Mf) / (C_f C_r L + C_f C_Mr - C_r C_Mf), a and b the centre
+    // of mass's distances to the front and rear axle (from the static loads).
+    double front_aligning_stiffness = 0, rear_aligning_stiffness = 0;
+    double understeer_gradient_aligning = 0;  // [rad/(m/s²)]
+  } bicycle;
   std::vector<int> params;
   Criterion objective, grip, contact;
   double wall_seconds = 0.0;

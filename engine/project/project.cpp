@@ -130,7 +130,7 @@ StudySpec parseStudy(const JsonIn& j, size_t nobj, std::set<std::string>& names)
   };
   if (kind == "sensitivity") {
     s.kind = StudySpec::Kind::Sensitivity;
-    j.allowKeys({"kind", "name", "parameters", "histories"});
+    j.allowKeys({"kind", "name", "parameters", "histories", "rank_by", "measure"});
     if (j.has("parameters")) {
       const JsonIn p = j["parameters"];
       if (p.json().is_string()) {
@@ -141,6 +141,19 @@ StudySpec parseStudy(const JsonIn& j, size_t nobj, std::set<std::string>& names)
       }
     }
     if (j.has("histories")) s.histories = wholeNumber(j["histories"], 0, 50);
+    if (j.has("rank_by")) {
+      const JsonIn r = j["rank_by"];
+      if (r.json().is_string()) {
+        oneOf(r, {"coordinates"});
+      } else {
+        if (r.size() == 0) r.fail("expected \"coordinates\" or a non-empty list of channel names or patterns");
+        for (size_t i = 0; i < r.size(); ++i) {
+          s.rank_by.push_back(r.at(i).string());
+          if (s.rank_by.back().empty()) r.at(i).fail("expected a channel name or pattern ('*' matches any text)");
+        }
+      }
+    }
+    if (j.has("measure")) s.measure = oneOf(j["measure"], {"raw", "change"});
   } else if (kind == "sweep") {
     s.kind = StudySpec::Kind::Sweep;
     j.allowKeys({"kind", "name", "sample", "points"});
@@ -247,9 +260,11 @@ Project buildProject(nlohmann::json doc, const std::string& path, const std::str
     if (natural.empty())
       e.fail("a straight run defines no objective without a \"comfort\" block: use a step_steer or speed_bumps "
              "maneuver, or give the run a comfort measure");
-    pm.objective = e.has("objective") ? oneOf(e["objective"], {"handling", "comfort"}) : natural;
+    pm.objective = e.has("objective") ? oneOf(e["objective"], {"handling", "comfort", "understeer"}) : natural;
     if (pm.objective != natural)
-      e["objective"].fail("a " + std::string(natural == "handling" ? "step_steer" : "speed_bumps or straight") +
+      e["objective"].fail("a " + std::string(natural == "handling"     ? "step_steer"
+                                             : natural == "understeer" ? "steady_state"
+                                                                       : "speed_bumps or straight") +
                           " maneuver defines the " + natural + " objective, not " + pm.objective);
     p.maneuvers.push_back(std::move(pm));
   }

@@ -51,6 +51,8 @@ struct StudySpec {
   // sensitivity
   std::vector<std::string> parameters;  // empty: the model's design parameters
   int histories = 3;                    // sensitivity time histories of the top N parameters
+  std::vector<std::string> rank_by;     // channels or patterns to rank on; empty: coordinates (Table 2)
+  std::string measure = "raw";          // raw | change (from t = 0)
   // sweep
   std::string sample = "sobol";         // sobol | halton | grid
   int points = 64;                      // sobol/halton: points; grid: points per axis

@@ -62,8 +62,19 @@ Eigen::Isometry3d placed(const Eigen::Vector3d& centre, const Eigen::Matrix3d& R
   return T;
 }
 
+// The road's height as drawn: the contact's surface, except that a random profile (whose height
+// road.hpp continues linearly in y beyond its tracks) is drawn out to 1 m beyond its tracks and
+// faded to the flat ground over the next metre (no wheel runs there).
+double drawnHeight(const Road& road, double x, double y) {
+  if (!road.profile) return road.height(x, y);
+  const double band = road.profile->spec().half_track + 1.0;
+  if (std::abs(y) <= band) return road.height(x, y);
+  return road.height(x, std::clamp(y, -band, band)) * std::max(0.0, 1.0 - (std::abs(y) - band));
+}
+
 // The road surface over [x0, x1] x [y0, y1]: strips across the road, sampled finely over the
-// bumps (which span the whole width), painted where raised.
+// bumps (which span the whole width) and over a random profile (at an eighth of its shortest
+// wavelength along x, every 0.25 m across its two tracks), painted by height (drawnHeight).
 Mesh roadMesh(const Road& road, double x0, double x1, double y0, double y1, double gx0, double gx1, std::vector<double>& xs) {
   xs.clear();
   // 5 m strips over the grid's range [gx0, gx1], 50 m beyond, the bumps finely
@@ -79,21 +90,43 @@ Mesh roadMesh(const Road& road, double x0, double x1, double y0, double y1, doub
       if (x > x0 && x < x1) xs.push_back(x);
     }
   }
+  const RoadProfile* prof = road.profile.get();
+  double yband = 0;  // the profile's band |y| <= yband, drawn as the contact sees it
+  if (prof) {
+    yband = prof->spec().half_track + 1.0;
+    const double dx = 1.0 / (8.0 * prof->spec().n_max);
+    for (double x = std::max(x0, prof->x0()); x < std::min(x1, prof->x1()); x += dx) xs.push_back(x);
+  }
   std::sort(xs.begin(), xs.end());
   xs.erase(std::unique(xs.begin(), xs.end(), [](double a, double b) { return std::abs(a - b) < 1e-6; }), xs.end());
+  std::vector<double> ys;
+  const int ny0 = std::max(2, static_cast<int>(std::ceil((y1 - y0) / 50.0)) + 1);
+  for (int j = 0; j < ny0; ++j) ys.push_back(y0 + (y1 - y0) * j / (ny0 - 1));
+  if (prof) {
+    for (double y = -yband; y <= yband + 1e-9; y += 0.25) ys.push_back(y);
+    ys.push_back(-yband - 1.0);
+    ys.push_back(yband + 1.0);
+  }
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end(), [](double a, double b) { return std::abs(a - b) < 1e-6; }), ys.end());
   Mesh m;
   double hmax = 0;
   for (const SpeedBump& b : road.bumps) hmax = std::max(hmax, b.height);
-  const int ny = std::max(2, static_cast<int>(std::ceil((y1 - y0) / 50.0)) + 1);
+  const double hprof = prof ? 2.0 * prof->rms() : 0.0;
   for (double x : xs) {
-    for (int j = 0; j < ny; ++j) {
-      const double y = y0 + (y1 - y0) * j / (ny - 1);
-      const double h = road.height(x, y);
-      const Rgb c = hmax > 0 ? mix(colors::kRoad, colors::kBump, 1.6 * h / hmax) : colors::kRoad;
-      m.addVertex(Eigen::Vector3d(x, y, h), road.normal(x, y), c);
+    for (double y : ys) {
+      const bool outside = prof && std::abs(y) > yband + 1e-9;
+      const double h = drawnHeight(road, x, y);
+      const Eigen::Vector3d n = outside ? Eigen::Vector3d::UnitZ() : road.normal(x, y);
+      Rgb c = hmax > 0 ? mix(colors::kRoad, colors::kBump, 1.6 * std::max(0.0, h) / hmax) : colors::kRoad;
+      if (!outside && prof && hprof > 0 && x > prof->x0() && x < prof->x1()) {
+        // The profile's stretch: crests lighter, troughs darker than the road, ±2 r.m.s. full scale.
+        c = h >= 0 ? mix(colors::kRoad, colors::kBump, h / hprof) : mix(colors::kRoad, Rgb{0.12f, 0.12f, 0.13f}, -h / hprof);
+      }
+      m.addVertex(Eigen::Vector3d(x, y, h), n, c);
     }
   }
-  const auto row = static_cast<std::uint32_t>(ny);
+  const auto row = static_cast<std::uint32_t>(ys.size());
   for (size_t i = 0; i + 1 < xs.size(); ++i)
     for (std::uint32_t j = 0; j + 1 < row; ++j) {
       const std::uint32_t a = static_cast<std::uint32_t>(i) * row + j, b = a + row;
@@ -267,15 +300,27 @@ Scene buildScene(const Model& m, const SimulationResult* run) {
       for (double x : xs) {
         if (x <= gx0) continue;
         const double xb = std::min(x, gx1);
-        s.grid.add(Eigen::Vector3d(xa, y, m.road.height(xa, y) + lift), Eigen::Vector3d(xb, y, m.road.height(xb, y) + lift), c);
+        s.grid.add(Eigen::Vector3d(xa, y, drawnHeight(m.road, xa, y) + lift),
+                   Eigen::Vector3d(xb, y, drawnHeight(m.road, xb, y) + lift), c);
         xa = xb;
         if (xb >= gx1) break;
       }
     }
+    // The lines across the road: straight over bumps (constant in y); over a random profile
+    // broken where the drawn surface is.
+    std::vector<double> cross{gy0, gy1};
+    if (m.road.profile) {
+      const double band = m.road.profile->spec().half_track + 1.0;
+      for (double y = -band - 1.0; y <= band + 1.0 + 1e-9; y += 0.25)
+        if (y > gy0 && y < gy1) cross.push_back(y);
+      std::sort(cross.begin(), cross.end());
+    }
     for (double x = gx0; x <= gx1 + 1e-9; x += 1.0) {
       const bool major = std::fmod(std::abs(x), 5.0) < 1e-9;
-      const double h = m.road.height(x, 0.0) + lift;
-      s.grid.add(Eigen::Vector3d(x, gy0, h), Eigen::Vector3d(x, gy1, h), major ? colors::kGridMajor : colors::kGrid);
+      for (size_t i = 0; i + 1 < cross.size(); ++i)
+        s.grid.add(Eigen::Vector3d(x, cross[i], drawnHeight(m.road, x, cross[i]) + lift),
+                   Eigen::Vector3d(x, cross[i + 1], drawnHeight(m.road, x, cross[i + 1]) + lift),
+                   major ? colors::kGridMajor : colors::kGrid);
     }
     // Tire force arrows: the static load per tire about twice the wheel radius
     double mass = 0;

@@ -429,9 +429,15 @@ class SensitivityHooks : public SimulationHooks {
         add([&] { return "tire." + tn + ".fx"; }, "N", a.tires[k].fx);
         add([&] { return "tire." + tn + ".fy"; }, "N", a.tires[k].fy);
         add([&] { return "tire." + tn + ".fz"; }, "N", a.tires[k].fz);
+        add([&] { return "tire." + tn + ".mz"; }, "N m", a.tires[k].mz);
+        add([&] { return "tire." + tn + ".slip"; }, "-", a.tires[k].kappa);
+        add([&] { return "tire." + tn + ".alpha"; }, "rad", a.tires[k].alpha);
+        add([&] { return "tire." + tn + ".camber"; }, "rad", a.tires[k].gamma);
         add([&] { return "tire." + tn + ".grip"; }, "-", tireGrip(m_, k, a.tires[k]));
       }
     }
+    // Force elements' lengths and forces (springs, dampers, bars: as the states file has them).
+    for (size_t k = 0; k < m_.forces.size(); ++k) elementChannels(a, k, add);
     pointChannels(m_, a, add);
   }
 

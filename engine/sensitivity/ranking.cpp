@@ -2,11 +2,62 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+
+#include "engine/core/errors.hpp"
 
 namespace camber {
 
-std::vector<RankEntry> rankParameters(const Model& m, const SensitivityResult& r) {
+bool channelMatches(const std::string& pattern, const std::string& name) {
+  // Iterative glob with backtracking to the last '*'.
+  size_t p = 0, n = 0, star = std::string::npos, mark = 0;
+  while (n < name.size()) {
+    if (p < pattern.size() && pattern[p] == '*') {
+      star = p++;
+      mark = n;
+    } else if (p < pattern.size() && pattern[p] == name[n]) {
+      ++p;
+      ++n;
+    } else if (star != std::string::npos) {
+      p = star + 1;
+      n = ++mark;
+    } else {
+      return false;
+    }
+  }
+  while (p < pattern.size() && pattern[p] == '*') ++p;
+  return p == pattern.size();
+}
+
+std::vector<RankEntry> rankParameters(const Model& m, const SensitivityResult& r, const RankOptions& o) {
   const auto& t = r.simulation.find("t")->values;
+  const std::vector<std::string> patterns = o.channels.empty() ? std::vector<std::string>{"q.*"} : o.channels;
+  const bool change = o.measure == RankMeasure::Change;
+  // The channels to rank on, each with its own scale.
+  std::vector<size_t> cols;
+  for (const std::string& pat : patterns) {
+    size_t found = 0;
+    for (size_t c = 0; c < r.names.size(); ++c)
+      if (channelMatches(pat, r.names[c])) {
+        if (std::find(cols.begin(), cols.end(), c) == cols.end()) cols.push_back(c);
+        ++found;
+      }
+    if (found == 0)
+      throw InputError(o.source_file, o.source_where,
+                       "\"" + pat + "\" matches no sensitivity channel of this run (channels are q.*, qd.*, qdd.*, pos.*, vehicle.*, "
+                       "tire.<name>.fx|fy|fz|mz|grip, force.<name>.length|force, point.<name>.*)");
+  }
+  std::vector<double> scale(cols.size(), 0.0);
+  for (size_t i = 0; i < cols.size(); ++i) {
+    // The channel's values: the states file's channel, or for the channels only the sensitivity
+    // recorder computes (qdd, vehicle quantities of the AD evaluation), none: no relative value.
+    const Channel* y = r.simulation.find(r.names[cols[i]]);
+    if (!y || y->values.empty()) {
+      scale[i] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    for (double v : y->values) scale[i] = std::max(scale[i], std::abs(change ? v - y->values.front() : v));
+  }
   std::vector<RankEntry> out;
   for (size_t j = 0; j < r.params.size(); ++j) {
     const Parameter& p = m.parameters[static_cast<size_t>(r.params[j])];
@@ -15,32 +66,26 @@ std::vector<RankEntry> rankParameters(const Model& m, const SensitivityResult& r
     e.name = p.name;
     e.unit = p.unit;
     const double span = p.upper - p.lower;
-    for (size_t c = 0; c < r.names.size(); ++c) {
-      if (r.names[c].rfind("q.", 0) != 0) continue;
-      const auto& s = r.values[j][c];
-      const Channel* q = r.simulation.find(r.names[c]);
-      double qscale = 0;
-      if (q) {
-        double dev = 0;
-        for (double v : q->values) dev = std::max(dev, std::abs(v - q->values.front()));
-        qscale = dev + std::abs(q->values.front());
-      }
+    size_t best = cols.size();
+    for (size_t i = 0; i < cols.size(); ++i) {
+      const auto& s = r.values[j][cols[i]];
       for (size_t k = 0; k < s.size(); ++k) {
-        const double n = std::abs(s[k] * span);
-        if (n > e.normalised) {
+        const double v = change ? s[k] - s.front() : s[k];
+        const double n = std::abs(v * span);
+        if (n > e.normalised || best == cols.size()) {
           e.normalised = n;
-          e.raw = s[k];
-          e.coordinate = r.names[c];
+          e.raw = v;
           e.time = t[k];
-        }
-        if (qscale > 0) {
-          const double rel = std::abs(p.value * s[k] / qscale);
-          if (rel > e.relative) {
-            e.relative = rel;
-            e.relative_coordinate = r.names[c];
-          }
+          best = i;
         }
       }
+    }
+    if (best < cols.size()) {
+      e.coordinate = r.names[cols[best]];
+      e.channel_unit = r.units[cols[best]];
+      const double sc = scale[best];
+      e.relative = std::isfinite(sc) && sc > o.noise_floor ? std::abs(p.value * e.raw) / sc
+                                                           : std::numeric_limits<double>::quiet_NaN();
     }
     out.push_back(e);
   }

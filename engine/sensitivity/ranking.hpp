@@ -1,9 +1,15 @@
 #pragma once
-// Normalised design parameters (paper eq. 14) and the parameter ranking of the paper's Table 2:
-// parameters sorted by the largest absolute position sensitivity over all joint coordinates and
-// output times, in normalised form d q / d b̃ = (b_upper - b_lower) d q / d b, so that parameters
-// of different units compare. The bounds are the parameters' own (model file "lower"/"upper",
-// default 0.5 and 1.5 times the value: b̃ = (b - lower) / (upper - lower)).
+// Parameter rankings from state sensitivities. Normalised design parameters (paper eq. 14):
+// d y / d b̃ = (b_upper - b_lower) d y / d b, so that parameters of different units compare; the
+// bounds are the parameters' own (model file "lower"/"upper", default 0.5 and 1.5 times the value:
+// b̃ = (b - lower) / (upper - lower)).
+//
+// Each parameter's score is the largest |d y / d b̃| over the chosen outputs y and the output
+// times: by default over every joint coordinate q (the paper's Table 2); or over the channels
+// that match chosen names or patterns (`vehicle.cg.ay`, `point.driver_seat.az`, `tire.*.fz`). With
+// RankMeasure::Change the quantity is the change from the start, d(y(t) - y(0)) / d b̃, which
+// leaves out what the parameter does to the static configuration (a spring's free length moves
+// the ride height at t = 0) and ranks what it does to the response.
 #include <string>
 #include <vector>
 
@@ -11,20 +17,38 @@
 
 namespace camber {
 
+enum class RankMeasure { Raw, Change };
+
+struct RankOptions {
+  // Channel names or patterns ('*' matches any run of characters); empty: "q.*" (the paper's).
+  std::vector<std::string> channels;
+  RankMeasure measure = RankMeasure::Raw;
+  // A channel whose scale (below) is at most this is at noise level: no relative sensitivity.
+  double noise_floor = 0.0;
+  // Where `channels` came from, for the error on a pattern that matches nothing.
+  std::string source_file, source_where = "--rank-by";
+};
+
 struct RankEntry {
   int param = -1;              // index into Model::parameters
   std::string name, unit;
-  double normalised = 0.0;     // max |d q / d b̃| [m or rad]
-  double raw = 0.0;            // the same entry as d q / d b [m or rad per parameter unit]
-  double relative = 0.0;       // max |(b / q_scale) d q / d b| over coordinates with q_scale > 0
-  std::string coordinate;      // where the normalised maximum occurs: "q.<joint>.<coordinate>"
+  double normalised = 0.0;     // max |d ŷ / d b̃| (ŷ = y, or y(t) - y(0) with RankMeasure::Change)
+  double raw = 0.0;            // the same entry as d ŷ / d b [unit of y per parameter unit]
+  std::string coordinate;      // the channel of the maximum ("q.<joint>.<coordinate>", "vehicle.cg.ay"...)
+  std::string channel_unit;    // its unit
   double time = 0.0;           // and when [s]
-  std::string relative_coordinate;
+  // Relative sensitivity of the same entry: (b / scale) d ŷ / d b with scale = max over the run
+  // of |ŷ| (the channel's own magnitude, or its largest change from t = 0): the fraction of the
+  // channel's range that a 100 % change of b would move it, to first order. Not defined (NaN)
+  // when the scale is at or below the noise floor.
+  double relative = 0.0;
 };
 
-// One entry per parameter of the run, sorted by `normalised`, largest first. Relative
-// sensitivities use q_scale = max |q - q(0)| + |q(0)| over the run (skipping coordinates that
-// do not move and sit at zero) so that they stay finite where q crosses zero.
-std::vector<RankEntry> rankParameters(const Model& m, const SensitivityResult& r);
+// True when `name` matches `pattern` ('*' matches any run of characters, including none).
+bool channelMatches(const std::string& pattern, const std::string& name);
+
+// One entry per parameter of the run, sorted by `normalised`, largest first. InputError (at
+// o.source_file, o.source_where) when a name or pattern matches no sensitivity channel of the run.
+std::vector<RankEntry> rankParameters(const Model& m, const SensitivityResult& r, const RankOptions& o = {});
 
 }  // namespace camber

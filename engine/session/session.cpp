@@ -52,6 +52,7 @@ std::string kindName(Maneuver::Kind k) {
     case Maneuver::Kind::StepSteer: return "step_steer";
     case Maneuver::Kind::SpeedBumps: return "speed_bumps";
     case Maneuver::Kind::Straight: return "straight";
+    case Maneuver::Kind::SteadyState: return "steady_state";
   }
   return "straight";
 }

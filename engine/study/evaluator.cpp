@@ -79,10 +79,11 @@ DesignEvaluation evaluationFromJson(const nlohmann::json& j) {
 
 VehicleEvaluator::VehicleEvaluator(const Project& p, std::vector<DesignVariable> vars) : p_(&p), vars_(std::move(vars)) {
   for (const ProjectManeuver& pm : p.maneuvers) {
-    const bool h = pm.objective == "handling";
-    obj_.push_back({pm.objective, h ? "m/s" : "m/s^1.5",
-                    h ? "psi_h = -integral of a_y over the transient interval (paper eq. 10)"
-                      : "psi_c = sqrt(integral of z''^2 dt) over the run (paper eq. 12)",
+    const bool h = pm.objective == "handling", u = pm.objective == "understeer";
+    obj_.push_back({pm.objective, h ? "m/s" : u ? "rad/(m/s^2)" : "m/s^1.5",
+                    h   ? "psi_h = -integral of a_y over the transient interval (paper eq. 10)"
+                    : u ? "ISO 4138 understeer gradient (steering-wheel angle / overall ratio - L/R against a_y)"
+                        : "psi_c = sqrt(integral of z''^2 dt) over the run (paper eq. 12)",
                     pm.maneuver.name});
     if (p.use_grip)
       con_.push_back({"grip", "-", "KS aggregate of (friction utilisation - " + formatNumber(p.constraint_options.grip_limit) + ")",

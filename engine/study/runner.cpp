@@ -99,14 +99,19 @@ std::string xKey(const std::vector<double>& x) {
 // ------------------------------------------------------------------------------------------
 // Sensitivity analysis of one maneuver at a model: the paper's Table 2 and time histories.
 
-nlohmann::json sensitivityOf(const Model& m, const Maneuver& man, const std::vector<std::string>& names, int histories) {
+nlohmann::json sensitivityOf(const Model& m, const Maneuver& man, const std::vector<std::string>& names, int histories,
+                             RankOptions ro = {}) {
   const std::vector<int> params = selectParameters(m, names);
-  const SensitivityResult r = simulateWithSensitivities(m, maneuverOptions(man), params);
-  const std::vector<RankEntry> rank = rankParameters(m, r);
+  const SimulationOptions so = maneuverOptions(man);
+  const SensitivityResult r = simulateWithSensitivities(m, so, params);
+  ro.noise_floor = 100.0 * so.integrator.atol;
+  const std::vector<RankEntry> rank = rankParameters(m, r, ro);
+  const bool change = ro.measure == RankMeasure::Change;
   nlohmann::json ranking = nlohmann::json::array(), hist = nlohmann::json::array();
   for (const RankEntry& e : rank)
     ranking.push_back({{"name", e.name}, {"unit", e.unit}, {"normalised", e.normalised}, {"raw", e.raw},
-                       {"coordinate", e.coordinate}, {"time", e.time}});
+                       {"coordinate", e.coordinate}, {"channel_unit", e.channel_unit}, {"time", e.time},
+                       {"relative", std::isfinite(e.relative) ? nlohmann::json(e.relative) : nlohmann::json()}});
   const auto& t = r.simulation.find("t")->values;
   const size_t every = std::max<size_t>(1, t.size() / 1000);
   for (size_t k = 0; k < rank.size() && static_cast<int>(k) < histories; ++k) {
@@ -120,9 +125,10 @@ nlohmann::json sensitivityOf(const Model& m, const Maneuver& man, const std::vec
     std::vector<double> tt, vv;
     for (size_t i = 0; i < t.size(); i += every) {
       tt.push_back(t[i]);
-      vv.push_back((*s)[i] * (p.upper - p.lower));
+      vv.push_back(((*s)[i] - (change ? s->front() : 0.0)) * (p.upper - p.lower));
     }
-    hist.push_back({{"parameter", e.name}, {"channel", e.coordinate}, {"unit", "m or rad per unit of normalised " + e.name},
+    hist.push_back({{"parameter", e.name}, {"channel", e.coordinate}, {"unit", e.channel_unit + " per unit of normalised " + e.name},
+                    {"measure", change ? "change from t = 0" : "raw"},
                     {"t", tt}, {"values", vv}});
   }
   return {{"maneuver", man.name}, {"ranking", ranking}, {"histories", hist}, {"steps", r.simulation.stats.steps},
@@ -222,9 +228,17 @@ nlohmann::json runSensitivity(Session& ss, const StudySpec& s, VehicleEvaluator*
   ss.begin(s.name, "maneuvers", nm);
   std::string joined;
   for (const std::string& n : names) joined += n + ",";
+  RankOptions ro;
+  ro.channels = s.rank_by;
+  ro.measure = s.measure == "change" ? RankMeasure::Change : RankMeasure::Raw;
+  ro.source_file = ss.p->file;
+  ro.source_where = s.pointer + "/rank_by";
+  joined += ";rank_by=";
+  for (const std::string& c : s.rank_by) joined += c + ",";
+  joined += ";measure=" + s.measure;
   const auto r = ss.map(
       nm, [&](size_t i) { return "sensitivity:" + s.name + ":" + std::to_string(i) + ":" + joined; },
-      [&](size_t i) { return sensitivityOf(baseModel(*ss.p, i), ss.p->maneuvers[i].maneuver, names, s.histories); });
+      [&](size_t i) { return sensitivityOf(baseModel(*ss.p, i), ss.p->maneuvers[i].maneuver, names, s.histories, ro); });
   nlohmann::json out = studyHeader(s, "sensitivity");
   out["maneuvers"] = r;
   out["seconds"] = since(t0);
@@ -517,7 +531,9 @@ nlohmann::json objectiveRuns(Session& ss, VehicleEvaluator& ve, const std::strin
         const size_t i = t % nm;
         const ProjectManeuver& pm = ss.p->maneuvers[i];
         const SimulationResult r = simulate(ve.modelAt(t < nm ? x0 : xo, i), maneuverOptions(pm.maneuver));
-        const std::string ch = pm.objective == "handling" ? "vehicle.ay" : "vehicle.az";
+        const std::string ch = pm.objective == "handling"     ? "vehicle.ay"
+                               : pm.objective == "understeer" ? "vehicle.cg.ay"
+                                                              : "vehicle.az";
         return nlohmann::json{{"maneuver", pm.maneuver.name}, {"objective", pm.objective}, {"design", t < nm ? "initial" : "optimum"},
                               {"study", study}, {"channel", ch}, {"unit", r.find(ch)->unit},
                               {"t", r.find("t")->values}, {"values", r.find(ch)->values}};

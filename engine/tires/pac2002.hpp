@@ -340,6 +340,34 @@ Pac2002Coefficients<S> pac2002Coefficients(const TireProperties& p, const S& fz,
   return c;
 }
 
+// Relaxation lengths of the PAC2002 / MF-Tyre 5.2 transient model at load fz and camber gamma,
+// scaling factors applied:
+//   σκ = Fz (PTX1 + PTX2 dfz) exp(-PTX3 dfz) R0 / Fz0' LSGKP          (longitudinal)
+//   σα = PTY1 sin(2 atan(Fz / (PTY2 Fz0'))) (1 - PKY3 |γ|) R0 LFZO LSGAL  (lateral)
+// with Fz0' = FNOMIN LFZO, dfz = (Fz - Fz0') / Fz0', R0 the unloaded radius. Both [m]; fz > 0.
+template <class S>
+struct RelaxationLengths {
+  S kappa, alpha;
+};
+template <class S>
+RelaxationLengths<S> pac2002RelaxationLengths(const TireProperties& p, const S& fz, const S& gamma) {
+  using std::atan;
+  using std::exp;
+  using std::sin;
+  using namespace pac2002_detail;
+  const double fz0 = p.FNOMIN * p.LFZO;
+  const S dfz = (fz - fz0) / fz0;
+  const S g = clampTo(gamma, p.CAMMIN, p.CAMMAX);
+  RelaxationLengths<S> r;
+  r.kappa = S(fz * (p.PTX1 + p.PTX2 * dfz) * exp(S(-p.PTX3 * dfz)) * (p.UNLOADED_RADIUS / fz0) * p.LSGKP);
+  r.alpha = S(p.PTY1 * sin(S(2.0 * atan(S(fz / (p.PTY2 * fz0))))) * (1.0 - p.PKY3 * absOf(g)) * p.UNLOADED_RADIUS *
+              p.LFZO * p.LSGAL);
+  return r;
+}
+
+// The file gives the transient model's coefficients (PTX1 and PTY1 positive, PTY2 not zero).
+inline bool hasRelaxationLengths(const TireProperties& p) { return p.PTX1 > 0 && p.PTY1 > 0 && p.PTY2 != 0; }
+
 // PAC2002 steady-state forces and moments (W axes, at the contact point).
 //  fz     vertical load [N] (<= 0: everything zero)
 //  kappa  longitudinal slip [-], clamped to [KPUMIN, KPUMAX]

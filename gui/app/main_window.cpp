@@ -60,10 +60,11 @@ QString viewName(MainWindow::View v) {
 }
 
 // The channels a maneuver is judged by: lateral acceleration and roll for a step steer (handling),
-// bodywork vertical acceleration for the bumps (comfort).
+// bodywork vertical acceleration for the bumps (comfort), a_y, steer and roll for a steady state.
 QStringList defaultChannelsFor(const std::string& kind) {
   if (kind == "step_steer") return {"vehicle.ay", "vehicle.roll"};
   if (kind == "speed_bumps") return {"vehicle.az"};
+  if (kind == "steady_state") return {"vehicle.cg.ay", "steer.fl", "vehicle.sprung.roll"};
   return {"vehicle.speed"};
 }
 
@@ -684,7 +685,10 @@ bool MainWindow::isRunning() const { return runs_->busy(); }
 QString MainWindow::shortManeuverName(size_t i) const {
   try {
     const std::string kind = controller_->document().maneuverKind(i);
-    QString base = kind == "step_steer" ? tr("step steer") : kind == "speed_bumps" ? tr("speed bumps") : tr("straight");
+    QString base = kind == "step_steer"     ? tr("step steer")
+                   : kind == "speed_bumps"  ? tr("speed bumps")
+                   : kind == "steady_state" ? tr("steady state")
+                                            : tr("straight");
     // Two maneuvers of the same kind are told apart by their number.
     int same = 0;
     for (size_t k = 0; k < controller_->document().maneuverCount(); ++k)

@@ -113,10 +113,11 @@ struct SensitivityPanel::State {
   }
   QString rowTooltip(const Json& e) const {
     const QString unit = unitText(ch::text(e, "unit"));
-    return QObject::tr("%1 [%2]\nlargest normalised sensitivity max |∂q/∂x| = %3 (m or rad)\n"
-                       "of %4 at t = %5 s\nraw ∂q/∂b = %6 (m or rad) per %2")
+    const QString yu = unitText(ch::text(e, "channel_unit", "m or rad"));
+    return QObject::tr("%1 [%2]\nlargest normalised sensitivity max |∂y/∂x| = %3 (%7)\n"
+                       "of %4 at t = %5 s\nraw ∂y/∂b = %6 (%7) per %2")
         .arg(qstr(ch::text(e, "name")), unit, num(numberOr(e, "normalised")), qstr(ch::text(e, "coordinate", "—")),
-             num(numberOr(e, "time")), num(numberOr(e, "raw")));
+             num(numberOr(e, "time")), num(numberOr(e, "raw")), yu);
   }
 };
 

@@ -370,14 +370,17 @@ std::string sensitivitySection(const Json& s, size_t top) {
     std::stable_sort(rows.begin(), rows.end(), [](const Json* a, const Json* b) {
       return std::abs(number(*a, "normalised").value_or(-1)) > std::abs(number(*b, "normalised").value_or(-1));
     });
-    Table t{{"rank", "parameter", "parameter unit", "normalised max |∂q/∂x| [m or rad]",
-             "raw max |∂q/∂b| [m or rad per parameter unit]", "coordinate", "at t [s]"},
+    // y: the ranked channel (a joint coordinate for the paper's Table 2), in its own unit.
+    Table t{{"rank", "parameter", "parameter unit", "normalised max |∂y/∂x|", "raw ∂y/∂b", "channel y", "unit of y",
+             "at t [s]", "relative (b/|y|) ∂y/∂b"},
             {}};
     for (size_t i = 0; i < rows.size() && i < top; ++i) {
       const Json& r = *rows[i];
+      const std::string yu = text(r, "channel_unit", "m or rad");
       t.rows.push_back({numeric(std::to_string(i + 1)), e(text(r, "name", "—")), e(charts::prettyUnit(text(r, "unit"))),
                         numeric(num(number(r, "normalised"))), numeric(num(number(r, "raw"))),
-                        e(text(r, "coordinate", "—")), numeric(num(number(r, "time")))});
+                        e(text(r, "coordinate", "—")), e(charts::prettyUnit(yu)), numeric(num(number(r, "time"))),
+                        numeric(num(number(r, "relative")))});
     }
     h += render(t);
     if (rows.size() > top)

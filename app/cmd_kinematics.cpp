@@ -1,0 +1,90 @@
+// camber kinematics MODEL.json --coordinate JOINT.COORD --range FROM:TO --tire NAME [--points N]
+//   [--out FILE.csv]
+// Suspension kinematic curves over wheel travel (engine/kinematics/suspension.hpp): bump steer,
+// camber gain, half-track change, roll-centre height, kingpin inclination, caster and offset.
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "app/commands.hpp"
+#include "app/options.hpp"
+#include "engine/io/atomic_file.hpp"
+#include "engine/io/model_loader.hpp"
+#include "engine/io/results.hpp"
+#include "engine/kinematics/suspension.hpp"
+
+namespace camber::app {
+
+void registerKinematics(CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "kinematics", "Suspension kinematics over wheel travel: bump steer, camber gain, track change, roll centre, kingpin");
+  static std::string file, coordinate, range, tire, out;
+  static int points = 21;
+  static std::vector<std::string> sets;
+  cmd->add_option("model", file, "Vehicle model file (JSON)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--coordinate", coordinate,
+                  "The joint coordinate swept, JOINT.COORDINATE (a wishbone angle: lower_arm_fl.angle on the coach)")
+      ->required();
+  cmd->add_option("--range", range, "FROM:TO of the coordinate [rad or m, its unit]")->required();
+  cmd->add_option("--tire", tire, "The tire whose wheel is reported (fl on the coach)")->required();
+  cmd->add_option("--points", points, "Points of the sweep")->check(CLI::Range(2, 100000))->capture_default_str();
+  cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
+  cmd->add_option("--out", out, "Also write the curves as CSV (a .units.json beside it)");
+  cmd->callback([] {
+    KinematicsOptions o;
+    o.coordinate = coordinate;
+    o.tire = tire;
+    o.points = points;
+    const auto colon = range.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no colon");
+      size_t u1 = 0, u2 = 0;
+      o.from = std::stod(range.substr(0, colon), &u1);
+      o.to = std::stod(range.substr(colon + 1), &u2);
+      if (u1 != colon || u2 != range.size() - colon - 1 || !std::isfinite(o.from) || !std::isfinite(o.to))
+        throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw InputError("", "--range " + range, "expected FROM:TO, two finite numbers (the coordinate's unit)");
+    }
+    if (!out.empty() && (out.size() < 4 || out.substr(out.size() - 4) != ".csv"))
+      throw InputError(out, "--out", "the curves are written as CSV: give a file ending in .csv");
+    const Model m = loadModel(file, parseSets(sets));
+    const KinematicsResult r = suspensionKinematics(m, o);
+    const double deg = 180.0 / M_PI;
+    std::printf("%s: kinematics of tire %s over %s (bodywork and steering held)%s\n", m.name.c_str(), tire.c_str(),
+                coordinate.c_str(),
+                r.has_kingpin ? (", kingpin axis through " + r.kingpin_joints[0] + " and " + r.kingpin_joints[1]).c_str()
+                              : ", no kingpin (the carrier does not hang on two ball joints)");
+    std::printf("  %10s %9s %9s %9s %11s %10s %11s %11s %9s %9s %10s\n", ("q [" + r.coordinate_unit + "]").c_str(),
+                "travel[mm]", "toe[deg]", "camb[deg]", "halftrack[m]", "RC[mm]", "bumpst[d/m]", "cambgain[d/m]",
+                "KPI[deg]", "cast[deg]", "offset[mm]");
+    for (const KinematicsPoint& p : r.points)
+      std::printf("  %10.5f %9.2f %9.4f %9.4f %11.4f %10.1f %11.3f %11.3f %9.3f %9.3f %10.1f\n", p.q, 1e3 * p.travel,
+                  p.steer * deg, p.camber * deg, p.half_track, 1e3 * p.roll_centre, p.dsteer_dtravel * deg,
+                  p.dcamber_dtravel * deg, p.kingpin * deg, p.caster * deg, 1e3 * p.kingpin_offset);
+    std::printf("  (toe: steer angle relative to the bodywork, positive left; camber positive with the top outwards; RC: "
+                "roll-centre height above the contact point; bump steer and camber gain per metre of travel)\n");
+    if (out.empty()) return;
+    const std::vector<std::string> names = {"q", "travel", "steer", "camber", "half_track", "contact_x", "roll_centre",
+                                            "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster", "kingpin_offset"};
+    const std::vector<std::string> units = {r.coordinate_unit, "m", "rad", "rad", "m", "m", "m", "rad/m", "rad/m",
+                                            "rad", "rad", "m"};
+    writeFileAtomically(out, [&](std::ostream& os) {
+      for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
+      os << "\n";
+      for (const KinematicsPoint& p : r.points) {
+        std::string row;
+        for (double v : {p.q, p.travel, p.steer, p.camber, p.half_track, p.contact_x, p.roll_centre, p.dsteer_dtravel,
+                         p.dcamber_dtravel, p.kingpin, p.caster, p.kingpin_offset}) {
+          if (!row.empty()) row += ',';
+          appendCsvNumber(row, v, 10);
+        }
+        os << row << "\n";
+      }
+    });
+    writeUnitsSidecar(out, names, units);
+    std::printf("wrote %s and its .units.json\n", out.c_str());
+  });
+}
+
+}  // namespace camber::app

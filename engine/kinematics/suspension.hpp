@@ -1,0 +1,57 @@
+#pragma once
+// Suspension kinematics: the curves a suspension engineer checks, over wheel travel, with the
+// bodywork held at its reference pose and the steering at its reference (driven) angle. One
+// joint coordinate that moves the wheel (a wishbone angle, an axle's height) is swept; the
+// loops are closed at every point by the model's own position problem, and the rates by its
+// velocity transformation, so that slopes are exact, not differenced:
+//   travel      wheel-centre height relative to the reference, bodywork axes [m];
+//   steer (toe) the wheel's steer angle relative to the bodywork (bump steer) [rad];
+//   camber      the wheel plane's inclination from the bodywork's vertical, positive with the
+//               wheel's top leaning outwards [rad];
+//   half track  the contact point's distance from the bodywork's x-z plane [m]; contact x [m];
+//   roll centre the height above the contact point where the line through the contact point,
+//               perpendicular to its path in the front view (its velocity under travel), meets
+//               the centre plane y = 0: the roll centre of a symmetric suspension [m];
+//   kingpin     when the wheel carrier hangs on two spherical joints (the ball joints of a
+//               double wishbone): their axis's inclination in the front view (positive with
+//               its top inboard) and in the side view (caster, positive with its top rearward)
+//               [rad], and the kingpin offset at the ground (the axis's ground point to the
+//               contact point, positive outboard) [m].
+#include <string>
+#include <vector>
+
+#include "engine/model/model.hpp"
+
+namespace camber {
+
+struct KinematicsOptions {
+  std::string coordinate;  // "<joint>.<coordinate>", kept independent and swept
+  std::string tire;        // the tire whose wheel is reported
+  double from = 0, to = 0; // the coordinate's range [its unit: rad or m]
+  int points = 21;
+};
+
+struct KinematicsPoint {
+  double q = 0;                 // the swept coordinate [rad or m]
+  double travel = 0;            // [m]
+  double steer = 0, camber = 0; // [rad]
+  double half_track = 0, contact_x = 0;  // [m]
+  double roll_centre = 0;       // [m] above the contact point (NaN where the path is horizontal)
+  double dsteer_dtravel = 0;    // [rad/m] bump steer gradient
+  double dcamber_dtravel = 0;   // [rad/m] camber gain
+  double kingpin = 0, caster = 0, kingpin_offset = 0;  // [rad, rad, m]; NaN without ball joints
+};
+
+struct KinematicsResult {
+  std::string coordinate, tire, coordinate_unit;
+  bool has_kingpin = false;
+  std::string kingpin_joints[2];
+  std::vector<KinematicsPoint> points;
+};
+
+// InputError when the model has no vehicle block, the coordinate or tire is unknown, or the
+// coordinate cannot be swept independently (the loops fix it, or it is driven); NumericalError
+// (with the coordinate's value) where the loops cannot be closed.
+KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o);
+
+}  // namespace camber

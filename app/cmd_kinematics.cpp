@@ -54,7 +54,7 @@ void registerKinematics(CLI::App& app) {
     std::printf("%s: kinematics of tire %s over %s (bodywork and steering held)%s\n", m.name.c_str(), tire.c_str(),
                 coordinate.c_str(),
                 r.has_kingpin ? (", kingpin axis through " + r.kingpin_joints[0] + " and " + r.kingpin_joints[1]).c_str()
-                              : ", no kingpin (the carrier does not hang on two ball joints)");
+                              : ", no kingpin (the carrier has no two ball joints on a near-vertical axis)");
     std::printf("  %10s %9s %9s %9s %11s %10s %11s %11s %9s %9s %10s\n", ("q [" + r.coordinate_unit + "]").c_str(),
                 "travel[mm]", "toe[deg]", "camb[deg]", "halftrack[m]", "RC[mm]", "bumpst[d/m]", "cambgain[d/m]",
                 "KPI[deg]", "cast[deg]", "offset[mm]");

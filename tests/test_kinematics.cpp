@@ -91,6 +91,14 @@ TEST(Kinematics, KingpinAxisIsTheBallJointsLine) {
   EXPECT_NEAR(p.caster, std::atan2(-u.x(), u.z()), 1e-9);
 }
 
+// The rear axle's carrier hangs on two link ball joints, left and right: not a kingpin.
+TEST(Kinematics, RigidAxleLinksAreNotAKingpin) {
+  const Model m = loadModel(kCoach);
+  const KinematicsResult r = sweep(m, "axle.z", "rl_outer", -0.02, 0.02, 3);
+  EXPECT_FALSE(r.has_kingpin);
+  for (const KinematicsPoint& p : r.points) EXPECT_TRUE(std::isnan(p.kingpin));
+}
+
 TEST(Kinematics, RefusedInputs) {
   const Model m = loadModel(kCoach);
   EXPECT_THROW(sweep(m, "no_joint.angle", "fl", -0.1, 0.1, 5), InputError);

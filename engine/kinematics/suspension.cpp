@@ -75,7 +75,9 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
   std::vector<const Joint*> balls;
   for (const Joint& j : m.joints)
     if (carrier >= 0 && j.type == JointType::Spherical && (j.child == carrier || j.parent == carrier)) balls.push_back(&j);
-  out.has_kingpin = balls.size() == 2;
+  // A steering axis is near vertical: two ball joints of a rigid axle's links (left and right)
+  // are not one (their line within 45 degrees of the vertical at the reference configuration).
+  out.has_kingpin = balls.size() == 2 && std::abs((balls[1]->point - balls[0]->point).normalized().z()) > std::sqrt(0.5);
   if (out.has_kingpin) {
     out.kingpin_joints[0] = balls[0]->name;
     out.kingpin_joints[1] = balls[1]->name;

@@ -16,7 +16,11 @@
 //               double wishbone): their axis's inclination in the front view (positive with
 //               its top inboard) and in the side view (caster, positive with its top rearward)
 //               [rad], and the kingpin offset at the ground (the axis's ground point to the
-//               contact point, positive outboard) [m].
+//               contact point, positive outboard) [m]; a pair of ball joints whose line is more
+//               than 45° from the vertical (a rigid axle's links) is not taken for a kingpin.
+// The other independent coordinates are held: meaningful for an independent suspension. For a
+// rigid axle, sweeping one of its coordinates holds the rest (roll, the stabilizer arms), which
+// is not the parallel wheel travel a kinematics rig applies.
 #include <string>
 #include <vector>
 

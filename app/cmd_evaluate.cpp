@@ -92,6 +92,22 @@ void registerEvaluate(CLI::App& app) {
           {"description", "ISO 7401 step-steer metrics: times from the input's 50 % point; steady state = mean of the "
                           "last 1 s; a_y at the vehicle's centre of mass (vehicle.cg.ay), roll of the sprung mass"}};
     }
+    if (ev.has_iso3888) {
+      const LaneChangeMetrics& k = ev.iso3888;
+      out["iso3888"] = {
+          {"path_error_max_m", k.path_error_max},
+          {"path_error_rms_m", k.path_error_rms},
+          {"lateral_acceleration_peak_m_s2", k.ay_peak},
+          {"yaw_rate_peak_rad_s", k.yaw_rate_peak},
+          {"steering_wheel_angle_peak_rad", k.steer_peak},
+          {"min_cone_clearance_m", std::isfinite(k.min_clearance) ? nlohmann::json(k.min_clearance) : nlohmann::json()},
+          {"cones_hit", k.cones_hit},
+          {"tightest_gate", k.worst_gate},
+          {"tightest_at_x_m", k.worst_x},
+          {"description", "ISO 3888-1 double lane change with the path-following driver: the centre of mass's lateral "
+                          "deviation from the reference path, peaks, and the footprint corners' smallest clearance to "
+                          "the cone lanes of sections 1, 3 and 5 (negative: a cone is hit)"}};
+    }
     if (ev.has_iso4138) {
       const SteadyStateMetrics& k = ev.iso4138;
       const Evaluation::Bicycle& b = ev.bicycle;

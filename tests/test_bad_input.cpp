@@ -213,6 +213,17 @@ std::vector<Case> catalogue() {
                    {"man.json", "/tires/relaxation", "true or false"}),
       maneuverCase("tires unknown key", kSteer, [](Json& j) { j["tires"] = {{"relaxation", true}, {"sigma", 0.5}}; },
                    {"man.json", "/tires", "sigma"}),
+      maneuverCase("driver on a step steer", kSteer, [](Json& j) { j["driver"] = {{"gain", 1.0}}; },
+                   {"man.json", "/driver", "lane_change"}),
+      maneuverCase("lane change without a driver", kSteer,
+                   [](Json& j) {
+                     j["type"] = "lane_change";
+                     j.erase("transient");
+                     j.erase("steering");
+                     j["t_end"] = 20;
+                     j["path"] = {{"x_start", 20}, {"vehicle_width", 2.5}, {"vehicle_front", 6}, {"vehicle_rear", 6}};
+                   },
+                   {"man.json", "driver", "missing"}),
       maneuverCase("analysis on a step steer", kSteer, [](Json& j) { j["analysis"] = {{"ay_min", 0.5}}; },
                    {"man.json", "/analysis", "steady_state"}),
       maneuverCase("steady state without speed", kSteer,

@@ -1,5 +1,8 @@
 #include "engine/maneuvers/maneuver.hpp"
 
+#include <cmath>
+#include <memory>
+
 #include "engine/core/errors.hpp"
 #include "engine/io/json_reader.hpp"
 #include "engine/io/model_loader.hpp"
@@ -15,7 +18,7 @@ Maneuver loadManeuver(const std::string& path) { return parseManeuver(JsonIn::pa
 Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const std::string& pointer) {
   const JsonIn j(doc, path, pointer);
   j.allowKeys({"name", "description", "type", "speed", "t_end", "dt_out", "steering", "transient", "road",
-               "bumps", "integrator", "comfort", "analysis", "tires"});
+               "bumps", "integrator", "comfort", "analysis", "tires", "path", "driver"});
   Maneuver m;
   m.file = path;
   m.name = j.has("name") ? j["name"].string() : path;
@@ -24,7 +27,8 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
   else if (type == "speed_bumps") m.kind = Maneuver::Kind::SpeedBumps;
   else if (type == "straight") m.kind = Maneuver::Kind::Straight;
   else if (type == "steady_state") m.kind = Maneuver::Kind::SteadyState;
-  else j["type"].fail("unknown maneuver type \"" + type + "\" (expected step_steer, speed_bumps, straight or steady_state)");
+  else if (type == "lane_change") m.kind = Maneuver::Kind::LaneChange;
+  else j["type"].fail("unknown maneuver type \"" + type + "\" (expected step_steer, speed_bumps, straight, steady_state or lane_change)");
   m.speed = j["speed"].number();
   if (m.speed < 0) j["speed"].fail("speed must not be negative [m/s]");
   m.t_end = j["t_end"].positive();
@@ -71,6 +75,35 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
   } else if (j.has("analysis")) {
     j["analysis"].fail("\"analysis\" (the a_y window of the ISO 4138 gradients) belongs to steady_state runs");
   }
+  if (m.kind == Maneuver::Kind::LaneChange) {
+    if (!(m.speed > 0)) j["speed"].fail("a lane change needs a positive speed [m/s]");
+    const JsonIn p = j["path"];
+    p.allowKeys({"x_start", "offset", "sections", "vehicle_width", "vehicle_front", "vehicle_rear", "description"});
+    m.path.x0 = p["x_start"].number();
+    if (p.has("offset")) m.path.offset = p["offset"].number();
+    if (p.has("sections")) {
+      const JsonIn sec = p["sections"];
+      if (!sec.json().is_array() || sec.size() != 5) sec.fail("expected the five section lengths [m] (entry lane, change, side lane, change back, exit lane)");
+      double* l[5] = {&m.path.l1, &m.path.l2, &m.path.l3, &m.path.l4, &m.path.l5};
+      for (size_t i = 0; i < 5; ++i) *l[i] = sec.at(i).positive();
+    }
+    m.vehicle_width = p["vehicle_width"].positive();
+    m.vehicle_front = p["vehicle_front"].positive();
+    m.vehicle_rear = p["vehicle_rear"].positive();
+    const JsonIn dj = j["driver"];
+    dj.allowKeys({"preview_time", "gain", "actuator_frequency", "actuator_damping", "eye_x", "description"});
+    m.driver_preview_time = dj["preview_time"].positive();
+    m.driver_gain = dj["gain"].positive();
+    if (dj.has("actuator_frequency")) m.driver_frequency = dj["actuator_frequency"].positive();
+    if (dj.has("actuator_damping")) m.driver_damping = dj["actuator_damping"].positive();
+    if (dj.has("eye_x")) m.driver_eye_x = dj["eye_x"].number();
+    const double end = m.path.x0 + m.path.l1 + m.path.l2 + m.path.l3 + m.path.l4 + m.path.l5;
+    if (m.speed * m.t_end < end - m.path.x0)
+      j["t_end"].fail("the run covers " + formatNumber(m.speed * m.t_end) + " m at " + formatNumber(m.speed) +
+                      " m/s: too short for the course's " + formatNumber(end - m.path.x0) + " m");
+  } else if (j.has("path") || j.has("driver")) {
+    j[j.has("path") ? "path" : "driver"].fail("the path and the driver belong to lane_change maneuvers");
+  }
   if (m.kind == Maneuver::Kind::StepSteer) {
     const JsonIn tr = j["transient"];
     tr.allowKeys({"t0", "t1"});
@@ -100,6 +133,7 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
   if (j.has("comfort")) {
     const JsonIn c = j["comfort"];
     m.comfort.given = true;
+    if (m.kind == Maneuver::Kind::LaneChange) c.fail("a lane change's objective is the path error; \"comfort\" belongs to speed_bumps and straight runs");
     if (m.kind == Maneuver::Kind::StepSteer || m.kind == Maneuver::Kind::SteadyState)
       c.fail(std::string("a ") + (m.kind == Maneuver::Kind::StepSteer ? "step steer's objective is handling" : "steady-state run's objective is the understeer gradient") +
              "; \"comfort\" belongs to speed_bumps and straight runs");
@@ -126,6 +160,7 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
 std::string Maneuver::objective() const {
   if (kind == Kind::StepSteer) return "handling";
   if (kind == Kind::SteadyState) return "understeer";
+  if (kind == Kind::LaneChange) return "path_error";
   if (kind == Kind::SpeedBumps || comfort.given) return "comfort";
   return "";
 }
@@ -145,6 +180,32 @@ Model applyManeuver(const Model& vehicle, const Maneuver& man) {
                          "the tire \"" + e.name + "\" of " + m.file +
                              " has no relaxation lengths in its property file (PTX1 and PTY1 must be positive)");
     }
+    m.indexTireStates();
+  }
+  if (man.kind == Maneuver::Kind::LaneChange) {
+    if (m.vehicle.steering_coord < 0 || !(m.vehicle.steering_ratio > 0))
+      throw InputError(m.file, "/vehicle/steering_ratio",
+                       "a lane change's driver steers the steering wheel: the vehicle needs its steering coordinate and steering_ratio");
+    const int body = m.vehicle.bodywork;
+    const Joint* free = nullptr;
+    for (const Joint& jt : m.joints)
+      if (jt.child == body && jt.parent < 0 && jt.type == JointType::Free) free = &jt;
+    if (!free || !free->frame.isIdentity(1e-12))
+      throw InputError(m.file, "/joints", "a lane change's driver reads the bodywork's pose from a free joint to ground "
+                                          "with the ground's axes: the bodywork has none");
+    auto f = std::make_shared<PathFollower>();
+    f->path = man.path;
+    f->preview = man.speed * man.driver_preview_time;
+    f->gain = man.driver_gain / m.vehicle.steering_ratio;
+    f->eye_x = man.driver_eye_x;
+    f->wn = 2.0 * M_PI * man.driver_frequency;
+    f->zeta = man.driver_damping;
+    f->cx = free->coords[0];
+    f->cy = free->coords[1];
+    f->cyaw = free->coords[3];
+    f->joint_point = free->point;
+    Driver& dr = m.drivers[static_cast<size_t>(m.driven[static_cast<size_t>(m.vehicle.steering_coord)])];
+    dr.follower = f;
     m.indexTireStates();
   }
   if (man.kind == Maneuver::Kind::StepSteer || man.kind == Maneuver::Kind::SteadyState) {

@@ -13,7 +13,9 @@ namespace camber {
 struct Maneuver {
   // SteadyState: ISO 4138 steady-state circular driving, constant-speed method (the steering
   // ramps linearly and slowly from t0 at `rate` to `amplitude`; engine/maneuvers/iso4138.hpp).
-  enum class Kind { StepSteer, SpeedBumps, Straight, SteadyState } kind = Kind::Straight;
+  // LaneChange: ISO 3888-1 double lane change driven by a path-following driver
+  // (Model::PathFollower; engine/maneuvers/iso3888.hpp).
+  enum class Kind { StepSteer, SpeedBumps, Straight, SteadyState, LaneChange } kind = Kind::Straight;
   std::string name, file;
   double speed = 0.0;          // target forward speed [m/s]
   double t_end = 5.0, dt_out = 0.01;
@@ -24,6 +26,12 @@ struct Maneuver {
   bool steer_wheel = false;
   double transient_t0 = 0.0, transient_t1 = 0.0;  // handling objective interval [s]
   double ay_min = 0.5, ay_max = 2.0;  // steady state: the a_y window of the gradients [m/s²]
+  // Lane change: the path and the driver (gain in steering-wheel rad per m, converted with the
+  // vehicle's steering_ratio by applyManeuver), the vehicle's footprint for the cones (width,
+  // front and rear ends ahead of and behind its centre of mass) [m].
+  LanePath path;
+  double driver_preview_time = 1.0, driver_gain = 1.0, driver_frequency = 2.0, driver_damping = 0.7, driver_eye_x = 0.0;
+  double vehicle_width = 2.5, vehicle_front = 6.0, vehicle_rear = 6.0;
   Road road;
   // "tires": {"relaxation": true|false}: first-order tire relaxation on every tire of the vehicle
   // (on by default in the ISO transient maneuvers), or off; -1: as the model file has it.
@@ -41,6 +49,7 @@ struct Maneuver {
   } comfort;
   // The objective this maneuver defines: "handling" (step steer), "comfort" (bumps; a straight
   // run with a "comfort" block), "understeer" (steady state: the ISO 4138 understeer gradient),
+  // "path_error" (lane change: the r.m.s. lateral deviation from the reference path),
   // or "" (a straight run without a comfort block).
   std::string objective() const;
 };

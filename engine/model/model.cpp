@@ -53,6 +53,8 @@ int Model::extraStates() const {
   int n = static_cast<int>(controllers.size());
   for (const ForceElement& e : forces)
     if (e.kind == ForceElement::Kind::Tire && e.relaxation) n += 2;
+  for (const Driver& d : drivers)
+    if (d.follower) n += 2;
   return n;
 }
 
@@ -62,6 +64,13 @@ void Model::indexTireStates() {
     e.state = -1;
     if (e.kind == ForceElement::Kind::Tire && e.relaxation) {
       e.state = k;
+      k += 2;
+    }
+  }
+  for (Driver& d : drivers) {
+    d.state = -1;
+    if (d.follower) {
+      d.state = k;
       k += 2;
     }
   }

@@ -110,10 +110,34 @@ struct Constraint {
   int first_row = 0, rows = 0;
 };
 
+// A closed-loop steering driver (ISO 3888-1 lane change): a single-point preview controller on a
+// reference path y_ref(x) drives the steering coordinate through a second-order actuator whose
+// angle δ and rate are two states in Data::xc from index `state`:
+//   δ̈ = ωn² (δ_cmd − δ) − 2 ζ ωn δ̇,   δ_cmd = gain · e,
+//   e = cos ψ (y_ref(P_x) − P_y): the path's lateral offset at the preview point P, `preview`
+//   metres ahead of the driver's point (x = eye_x on the bodywork's centre line) along the
+//   heading ψ. The bodywork's pose is read from its free joint (x, y, yaw coordinates).
+struct LanePath {
+  // y_ref(x): 0 before x0, up to `offset` over [x0 + l1, x0 + l1 + l2] (quintic smoothstep), held
+  // over l3, back to 0 over l4, 0 after (the centre line of the ISO 3888-1 lanes).
+  double x0 = 0, l1 = 15, l2 = 30, l3 = 25, l4 = 25, l5 = 15, offset = 3.5;
+};
+struct PathFollower {
+  LanePath path;
+  double preview = 15.0;   // [m] preview distance (speed × preview time)
+  double gain = 0.05;      // [rad of actuator per m of lateral error]
+  double eye_x = 0.0;      // [m] the driver's point, reference x on the bodywork
+  double wn = 12.6, zeta = 0.7;  // actuator natural frequency [rad/s] and damping ratio
+  int cx = -1, cy = -1, cyaw = -1;  // the bodywork free joint's x, y, yaw coordinates
+  Eigen::Vector3d joint_point = Eigen::Vector3d::Zero();  // that joint's point (reference)
+};
+
 struct Driver {
   int coord = -1;
   TimeFunction f;
   std::string name;
+  std::shared_ptr<const PathFollower> follower;  // closed loop (then f is not used)
+  int state = -1;                                // its two states in Data::xc
 };
 
 struct ForceElement {
@@ -204,8 +228,8 @@ struct Model {
 
   int nq() const { return static_cast<int>(nodes.size()); }
   // States besides the coordinates and rates (Data::xc): each controller's integral, then two
-  // per tire with relaxation. indexTireStates() numbers the tires' after any change of
-  // ForceElement::relaxation.
+  // per tire with relaxation, then two per closed-loop driver. indexTireStates() numbers the
+  // tires' and drivers' after any change of ForceElement::relaxation or Driver::follower.
   int extraStates() const;
   void indexTireStates();
   int ncons() const { return static_cast<int>(rows.size()); }

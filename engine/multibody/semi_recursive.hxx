@@ -10,6 +10,7 @@
 #include "engine/core/forward_ad.hpp"
 #include "engine/core/scalar.hpp"
 #include "engine/forces/force_elements.hpp"
+#include "engine/model/lane_path.hpp"
 #include "engine/model/time_function.hpp"
 #include "engine/multibody/semi_recursive.hpp"
 
@@ -183,6 +184,29 @@ void setDriven(Data<S>& d, double t) {
   const Model& m = *d.model;
   for (int k : d.part.driven) {
     const Driver& dr = m.drivers[static_cast<size_t>(m.driven[static_cast<size_t>(k)])];
+    if (dr.follower && dr.state >= 0) {
+      // Closed loop (Model::PathFollower): the actuator's states, its acceleration from the
+      // preview command; the bodywork pose from its free joint's coordinates (independent,
+      // already set).
+      using std::cos;
+      using std::sin;
+      const PathFollower& f = *dr.follower;
+      const Eigen::Index s = dr.state;
+      const S delta = d.xc(s), rate = d.xc(s + 1), psi = d.z(f.cyaw);
+      const S c = cos(psi), sn = sin(psi);
+      const double arm = f.eye_x - f.joint_point.x();
+      const S px = S(d.z(f.cx) + f.joint_point.x() + c * (arm + f.preview));
+      const S py = S(d.z(f.cy) + f.joint_point.y() + sn * (arm + f.preview));
+      const PathValue<S> ref = laneOffset(f.path, px);
+      const S cmd = S(f.gain * c * (ref.y - py));
+      const S acc = S(f.wn * f.wn * (cmd - delta) - 2.0 * f.zeta * f.wn * rate);
+      d.z(k) = delta;
+      d.zd(k) = rate;
+      d.zdd(k) = acc;
+      d.xc_dot(s) = rate;
+      d.xc_dot(s + 1) = acc;
+      continue;
+    }
     const TimeValue<S> v = evaluate<S>(dr.f, t, [&](const Real& r) { return d.val(r); });
     d.z(k) = v.f;
     d.zd(k) = v.df;

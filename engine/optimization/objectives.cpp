@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/core/errors.hpp"
+#include "engine/model/lane_path.hpp"
 #include "engine/optimization/iso2631.hpp"
 #include "engine/core/forward_ad.hpp"
 #include "engine/tires/pac2002.hpp"
@@ -217,6 +218,33 @@ Evaluation evaluateRun(const Model& m, const Maneuver& man, const SimulationResu
     }
   } else if (man.kind == Maneuver::Kind::SteadyState) {
     steadyState(m, man, run, sens, ev);
+  } else if (man.kind == Maneuver::Kind::LaneChange) {
+    const auto& x = channelOf(run, "vehicle.cg.x");
+    const auto& y = channelOf(run, "vehicle.cg.y");
+    std::vector<double> steer = channelOf(run, "q." + m.coordName(m.vehicle.steering_coord));
+    for (double& s : steer) s *= m.vehicle.steering_ratio;
+    ev.iso3888 = laneChangeMetrics(t, x, y, channelOf(run, "vehicle.yaw"), channelOf(run, "vehicle.cg.ay"),
+                                   channelOf(run, "vehicle.yaw_rate"), steer, man.path, man.vehicle_width,
+                                   man.vehicle_front, man.vehicle_rear);
+    ev.has_iso3888 = true;
+    ev.objective.name = "path_error";
+    ev.objective.unit = "m";
+    ev.objective.description = "r.m.s. over the run of the centre of mass's lateral deviation from the ISO 3888-1 "
+                               "reference path";
+    std::vector<double> e(t.size()), slope(t.size());
+    for (size_t k = 0; k < t.size(); ++k) {
+      const PathValue<double> r = laneOffset(man.path, x[k]);
+      e[k] = y[k] - r.y;
+      slope[k] = r.dy;
+    }
+    ev.objective.value = rmsOver(t, e);
+    for (size_t j = 0; j < np; ++j) {
+      const auto& dx = sensOf(*sens, j, "vehicle.cg.x");
+      const auto& dy = sensOf(*sens, j, "vehicle.cg.y");
+      std::vector<double> de(t.size());
+      for (size_t k = 0; k < t.size(); ++k) de[k] = dy[k] - slope[k] * dx[k];
+      ev.objective.gradient[j] = rmsDerivative(t, e, de);
+    }
   } else if (man.comfort.measure != Maneuver::Comfort::Measure::Paper) {
     // ISO 2631-1 at a measuring point: the weighted signal of the point's acceleration, and of its
     // sensitivities through the same (linear) filter.

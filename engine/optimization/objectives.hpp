@@ -8,6 +8,8 @@
 //   understeer (ISO 4138, steady_state runs) K' = d(δ_sw / i - L / R) / d a_y, the least-squares
 //                      slope over the run's a_y window (iso4138.hpp), its gradient the derivative
 //                      of that slope over the same samples;
+//   path_error (ISO 3888-1 lane change) the r.m.s. over the run of the centre of mass's lateral
+//                      deviation from the reference path, e = y - y_ref(x), de = dy - y_ref'(x) dx;
 //   or, when the maneuver's `comfort` block asks for it, ISO 2631-1 at a measuring point: the
 //   weighted r.m.s. a_w or the VDV of the point's Wk / Wd-weighted acceleration
 //   (engine/optimization/iso2631.hpp), gradients through the same linear filter.
@@ -21,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/maneuvers/iso3888.hpp"
 #include "engine/maneuvers/iso4138.hpp"
 #include "engine/maneuvers/iso7401.hpp"
 #include "engine/maneuvers/maneuver.hpp"
@@ -52,6 +55,9 @@ struct Evaluation {
   // Steady-state runs: the ISO 4138 gradients (iso4138.hpp) and the linear bicycle model of the
   // same vehicle (axles by the wheel centres' x: the front axle the tires within 0.5 m of the
   // foremost, the rear axle all others).
+  // Lane changes: the ISO 3888-1 metrics (iso3888.hpp).
+  bool has_iso3888 = false;
+  LaneChangeMetrics iso3888;
   bool has_iso4138 = false;
   SteadyStateMetrics iso4138;
   struct Bicycle {

@@ -260,10 +260,11 @@ Project buildProject(nlohmann::json doc, const std::string& path, const std::str
     if (natural.empty())
       e.fail("a straight run defines no objective without a \"comfort\" block: use a step_steer or speed_bumps "
              "maneuver, or give the run a comfort measure");
-    pm.objective = e.has("objective") ? oneOf(e["objective"], {"handling", "comfort", "understeer"}) : natural;
+    pm.objective = e.has("objective") ? oneOf(e["objective"], {"handling", "comfort", "understeer", "path_error"}) : natural;
     if (pm.objective != natural)
       e["objective"].fail("a " + std::string(natural == "handling"     ? "step_steer"
                                              : natural == "understeer" ? "steady_state"
+                                             : natural == "path_error" ? "lane_change"
                                                                        : "speed_bumps or straight") +
                           " maneuver defines the " + natural + " objective, not " + pm.objective);
     p.maneuvers.push_back(std::move(pm));

@@ -53,6 +53,7 @@ std::string kindName(Maneuver::Kind k) {
     case Maneuver::Kind::SpeedBumps: return "speed_bumps";
     case Maneuver::Kind::Straight: return "straight";
     case Maneuver::Kind::SteadyState: return "steady_state";
+    case Maneuver::Kind::LaneChange: return "lane_change";
   }
   return "straight";
 }

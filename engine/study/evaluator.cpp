@@ -79,10 +79,11 @@ DesignEvaluation evaluationFromJson(const nlohmann::json& j) {
 
 VehicleEvaluator::VehicleEvaluator(const Project& p, std::vector<DesignVariable> vars) : p_(&p), vars_(std::move(vars)) {
   for (const ProjectManeuver& pm : p.maneuvers) {
-    const bool h = pm.objective == "handling", u = pm.objective == "understeer";
-    obj_.push_back({pm.objective, h ? "m/s" : u ? "rad/(m/s^2)" : "m/s^1.5",
+    const bool h = pm.objective == "handling", u = pm.objective == "understeer", l = pm.objective == "path_error";
+    obj_.push_back({pm.objective, h ? "m/s" : u ? "rad/(m/s^2)" : l ? "m" : "m/s^1.5",
                     h   ? "psi_h = -integral of a_y over the transient interval (paper eq. 10)"
                     : u ? "ISO 4138 understeer gradient (steering-wheel angle / overall ratio - L/R against a_y)"
+                    : l ? "ISO 3888-1 path error: r.m.s. lateral deviation of the centre of mass from the reference path"
                         : "psi_c = sqrt(integral of z''^2 dt) over the run (paper eq. 12)",
                     pm.maneuver.name});
     if (p.use_grip)

@@ -533,6 +533,7 @@ nlohmann::json objectiveRuns(Session& ss, VehicleEvaluator& ve, const std::strin
         const SimulationResult r = simulate(ve.modelAt(t < nm ? x0 : xo, i), maneuverOptions(pm.maneuver));
         const std::string ch = pm.objective == "handling"     ? "vehicle.ay"
                                : pm.objective == "understeer" ? "vehicle.cg.ay"
+                               : pm.objective == "path_error" ? "vehicle.cg.y"
                                                               : "vehicle.az";
         return nlohmann::json{{"maneuver", pm.maneuver.name}, {"objective", pm.objective}, {"design", t < nm ? "initial" : "optimum"},
                               {"study", study}, {"channel", ch}, {"unit", r.find(ch)->unit},

@@ -65,6 +65,7 @@ QStringList defaultChannelsFor(const std::string& kind) {
   if (kind == "step_steer") return {"vehicle.ay", "vehicle.roll"};
   if (kind == "speed_bumps") return {"vehicle.az"};
   if (kind == "steady_state") return {"vehicle.cg.ay", "steer.fl", "vehicle.sprung.roll"};
+  if (kind == "lane_change") return {"vehicle.cg.y", "vehicle.cg.ay", "vehicle.yaw_rate"};
   return {"vehicle.speed"};
 }
 
@@ -688,6 +689,7 @@ QString MainWindow::shortManeuverName(size_t i) const {
     QString base = kind == "step_steer"     ? tr("step steer")
                    : kind == "speed_bumps"  ? tr("speed bumps")
                    : kind == "steady_state" ? tr("steady state")
+                   : kind == "lane_change"  ? tr("lane change")
                                             : tr("straight");
     // Two maneuvers of the same kind are told apart by their number.
     int same = 0;

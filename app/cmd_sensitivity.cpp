@@ -146,17 +146,10 @@ void registerSensitivity(CLI::App& app) {
                                                         : SensitivityMethod::ImplicitDynamics;
     const SensitivityResult r = simulateWithSensitivities(m, opt, sel, how);
     // The channels of the files, checked before anything is written.
-    std::vector<size_t> cols;
-    for (size_t c = 0; c < r.names.size(); ++c) {
-      bool keep = file_patterns.empty();
-      for (const std::string& pat : file_patterns) keep = keep || channelMatches(pat, r.names[c]);
-      if (keep) cols.push_back(c);
-    }
-    for (const std::string& pat : file_patterns) {
-      bool any = false;
-      for (const std::string& n : r.names) any = any || channelMatches(pat, n);
-      if (!any) throw InputError("", "--channels " + pat, "matches no sensitivity channel of this run");
-    }
+    std::string unmatched;
+    const std::vector<size_t> cols = matchingChannels(file_patterns.empty() ? std::vector<std::string>{"*"} : file_patterns,
+                                                      r.names, unmatched);
+    if (!unmatched.empty()) throw InputError("", "--channels " + unmatched, "matches no sensitivity channel of this run");
     // The objective and its normalised gradient, beside every ranking.
     RankingExtras extra;
     Evaluation ev;

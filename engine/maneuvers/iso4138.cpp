@@ -86,16 +86,21 @@ std::vector<double> understeerAngleSw(const SteadyStateChannels& c, double wheel
   return y;
 }
 
-double overallSteeringRatio(const SteadyStateChannels& c) {
+size_t overallRatioSample(const SteadyStateChannels& c) {
   double top = 0;
   for (double s : c.steer_wheel) top = std::max(top, std::abs(s));
   if (!(top > 0)) throw std::invalid_argument("the steering-wheel angle never moves: no overall steering ratio");
   for (size_t k = 0; k < c.steer_wheel.size(); ++k)
     if (std::abs(c.steer_wheel[k]) > 0.02 * top) {
       if (c.steer_front[k] == 0) break;
-      return c.steer_wheel[k] / c.steer_front[k];
+      return k;
     }
   throw std::invalid_argument("the front road wheels do not steer with the steering wheel: no overall steering ratio");
+}
+
+double overallSteeringRatio(const SteadyStateChannels& c) {
+  const size_t k = overallRatioSample(c);
+  return c.steer_wheel[k] / c.steer_front[k];
 }
 
 SteadyStateMetrics steadyStateMetrics(const SteadyStateChannels& c, double wheelbase, double ay_min, double ay_max) {

@@ -56,7 +56,9 @@ std::vector<double> understeerAngle(const SteadyStateChannels& c, double wheelba
 std::vector<double> understeerAngleSw(const SteadyStateChannels& c, double wheelbase, double ratio);
 
 // The overall steering ratio δ_sw / δ_f at the first sample where |δ_sw| exceeds 2 % of its
-// largest value. Throws std::invalid_argument when the steering never moves.
+// largest value (overallRatioSample: that sample's index, for the ratio's derivative). Both
+// throw std::invalid_argument when the steering never moves or the road wheels do not steer.
+size_t overallRatioSample(const SteadyStateChannels& c);
 double overallSteeringRatio(const SteadyStateChannels& c);
 
 SteadyStateMetrics steadyStateMetrics(const SteadyStateChannels& c, double wheelbase, double ay_min, double ay_max);

@@ -152,11 +152,7 @@ void steadyState(const Model& m, const Maneuver& man, const SimulationResult& ru
   if (!sens) return;
   const std::vector<size_t> idx = steadyStateWindow(c, man.ay_min, man.ay_max);
   const std::vector<double> y = understeerAngleSw(c, L, k.overall_ratio);
-  // The sample that defines the overall ratio (overallSteeringRatio's rule).
-  double top = 0;
-  for (double s : c.steer_wheel) top = std::max(top, std::abs(s));
-  size_t kr = 0;
-  while (std::abs(c.steer_wheel[kr]) <= 0.02 * top) ++kr;
+  const size_t kr = overallRatioSample(c);  // the sample that defines the overall ratio
   for (size_t j = 0; j < ev.params.size(); ++j) {
     auto sensChannel = [&](const std::string& name) -> const std::vector<double>& { return sensOf(*sens, j, name); };
     const std::vector<double> dsf = axleMean(bi.front_tires, sensChannel);

@@ -29,24 +29,36 @@ bool channelMatches(const std::string& pattern, const std::string& name) {
   return p == pattern.size();
 }
 
+std::vector<size_t> matchingChannels(const std::vector<std::string>& patterns, const std::vector<std::string>& names,
+                                     std::string& unmatched) {
+  unmatched.clear();
+  std::vector<size_t> out;
+  std::vector<bool> used(patterns.size(), false);
+  for (size_t c = 0; c < names.size(); ++c) {
+    bool keep = false;
+    for (size_t p = 0; p < patterns.size(); ++p)
+      if (channelMatches(patterns[p], names[c])) keep = used[p] = true;
+    if (keep) out.push_back(c);
+  }
+  for (size_t p = 0; p < patterns.size(); ++p)
+    if (!used[p]) {
+      unmatched = patterns[p];
+      break;
+    }
+  return out;
+}
+
 std::vector<RankEntry> rankParameters(const Model& m, const SensitivityResult& r, const RankOptions& o) {
   const auto& t = r.simulation.find("t")->values;
   const std::vector<std::string> patterns = o.channels.empty() ? std::vector<std::string>{"q.*"} : o.channels;
   const bool change = o.measure == RankMeasure::Change;
   // The channels to rank on, each with its own scale.
-  std::vector<size_t> cols;
-  for (const std::string& pat : patterns) {
-    size_t found = 0;
-    for (size_t c = 0; c < r.names.size(); ++c)
-      if (channelMatches(pat, r.names[c])) {
-        if (std::find(cols.begin(), cols.end(), c) == cols.end()) cols.push_back(c);
-        ++found;
-      }
-    if (found == 0)
-      throw InputError(o.source_file, o.source_where,
-                       "\"" + pat + "\" matches no sensitivity channel of this run (channels are q.*, qd.*, qdd.*, pos.*, vehicle.*, "
-                       "tire.<name>.fx|fy|fz|mz|grip, force.<name>.length|force, point.<name>.*)");
-  }
+  std::string pat;
+  const std::vector<size_t> cols = matchingChannels(patterns, r.names, pat);
+  if (!pat.empty())
+    throw InputError(o.source_file, o.source_where,
+                     "\"" + pat + "\" matches no sensitivity channel of this run (channels are q.*, qd.*, qdd.*, pos.*, "
+                     "vehicle.*, tire.<name>.fx|fy|fz|mz|slip|alpha|camber|grip, force.<name>.length|force, point.<name>.*)");
   std::vector<double> scale(cols.size(), 0.0);
   for (size_t i = 0; i < cols.size(); ++i) {
     // The channel's values: the states file's channel, or for the channels only the sensitivity

@@ -46,6 +46,10 @@ struct RankEntry {
 
 // True when `name` matches `pattern` ('*' matches any run of characters, including none).
 bool channelMatches(const std::string& pattern, const std::string& name);
+// The indices of `names` that match any of `patterns`, in the order of `names`; `unmatched` gets
+// the first pattern that matches none (empty when every one matches).
+std::vector<size_t> matchingChannels(const std::vector<std::string>& patterns, const std::vector<std::string>& names,
+                                     std::string& unmatched);
 
 // One entry per parameter of the run, sorted by `normalised`, largest first. InputError (at
 // o.source_file, o.source_where) when a name or pattern matches no sensitivity channel of the run.

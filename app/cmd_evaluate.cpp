@@ -45,7 +45,7 @@ void registerEvaluate(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
   cmd->add_flag("--gradient", gradient, "Also the derivatives with respect to the chosen parameters (direct differentiation)");
-  cmd->add_option("--params", params, "design, all, or a comma-separated list of names")->capture_default_str();
+  cmd->add_option("--params", params, "Comma-separated: design (every parameter not marked \"design\": false), all, names, or patterns with '*' (hp_*: the coach's front hardpoints)")->capture_default_str();
   cmd->add_option("--grip-limit", oo.grip_limit, "Largest friction utilisation allowed [-]")->capture_default_str()->check(kFinitePositive);
   cmd->add_option("--min-load", oo.min_load, "Smallest tire vertical load allowed [N]")->capture_default_str()->check(kFinite);
   cmd->add_option("--ks-rho", oo.ks_rho, "Kreisselmeier-Steinhauser aggregation parameter [-]")->capture_default_str()->check(kFinitePositive);

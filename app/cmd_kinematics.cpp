@@ -1,7 +1,8 @@
 // camber kinematics MODEL.json --coordinate JOINT.COORD --range FROM:TO --tire NAME [--points N]
-//   [--out FILE.csv]
+//   [--out FILE.csv] [--params hp_* [--derivatives-out FILE.csv]]
 // Suspension kinematic curves over wheel travel (engine/kinematics/suspension.hpp): bump steer,
-// camber gain, half-track change, roll-centre height, kingpin inclination, caster and offset.
+// camber gain, half-track change, roll-centre height, kingpin inclination, caster and offset;
+// with --params, their exact derivatives at the design position with respect to hardpoints.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -12,13 +13,61 @@
 #include "engine/io/model_loader.hpp"
 #include "engine/io/results.hpp"
 #include "engine/kinematics/suspension.hpp"
+#include "engine/sensitivity/direct_differentiation.hpp"
 
 namespace camber::app {
+namespace {
+
+// The derivatives at the design position: per millimetre of the parameter when it is a length
+// (a hardpoint), else per unit of the parameter.
+void printDerivatives(const Model& m, const KinematicsResult& r, const std::string& csv) {
+  const double deg = 180.0 / M_PI;
+  std::printf("\nSensitivity of the design-position characteristics (q = 0) to the parameters, exact (forward AD through "
+              "the loops' position and velocity problems), per mm of a hardpoint:\n");
+  std::printf("  %-12s %12s %14s %13s %11s %11s %12s %13s\n", "parameter", "toe[deg/mm]", "bumpst[d/m/mm]",
+              "cambgain[d/m/mm]", "RC[mm/mm]", "KPI[deg/mm]", "cast[deg/mm]", "offset[mm/mm]");
+  for (size_t j = 0; j < r.params.size(); ++j) {
+    const Parameter& p = m.parameters[static_cast<size_t>(r.params[j])];
+    const double per = p.unit == "m" ? 1e-3 : 1.0;  // per mm, or per unit
+    const KinematicsPoint& d = r.derivatives[j];
+    std::printf("  %-12s %12.5f %14.4f %13.4f %11.3f %11.5f %12.5f %13.4f%s\n", p.name.c_str(), d.steer * deg * per,
+                d.dsteer_dtravel * deg * per, d.dcamber_dtravel * deg * per, 1e3 * d.roll_centre * per, d.kingpin * deg * per,
+                d.caster * deg * per, 1e3 * d.kingpin_offset * per, p.unit == "m" ? "" : ("  (per " + p.unit + ")").c_str());
+  }
+  std::printf("  (toe and camber at design height do not move: every point is given there; a hardpoint changes the slopes "
+              "and the axis)\n");
+  if (csv.empty()) return;
+  const std::vector<std::string> names = {"parameter", "steer", "camber", "half_track", "contact_x", "roll_centre",
+                                          "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster", "kingpin_offset"};
+  // Per unit of the row's parameter (m for a hardpoint): "rad/(parameter unit)".
+  std::vector<std::string> units = {"", "rad/(parameter unit)", "rad/(parameter unit)", "m/(parameter unit)",
+                                    "m/(parameter unit)", "m/(parameter unit)", "rad/m/(parameter unit)",
+                                    "rad/m/(parameter unit)", "rad/(parameter unit)", "rad/(parameter unit)",
+                                    "m/(parameter unit)"};
+  writeFileAtomically(csv, [&](std::ostream& os) {
+    for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
+    os << "\n";
+    for (size_t j = 0; j < r.params.size(); ++j) {
+      const KinematicsPoint& d = r.derivatives[j];
+      std::string row = m.parameters[static_cast<size_t>(r.params[j])].name;
+      for (double v : {d.steer, d.camber, d.half_track, d.contact_x, d.roll_centre, d.dsteer_dtravel, d.dcamber_dtravel,
+                       d.kingpin, d.caster, d.kingpin_offset}) {
+        row += ',';
+        appendCsvNumber(row, v, 10);
+      }
+      os << row << "\n";
+    }
+  });
+  writeUnitsSidecar(csv, names, units);
+  std::printf("wrote %s and its .units.json\n", csv.c_str());
+}
+
+}  // namespace
 
 void registerKinematics(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "kinematics", "Suspension kinematics over wheel travel: bump steer, camber gain, track change, roll centre, kingpin");
-  static std::string file, coordinate, range, tire, out;
+  static std::string file, coordinate, range, tire, out, params, derivatives_out;
   static int points = 21;
   static std::vector<std::string> sets;
   cmd->add_option("model", file, "Vehicle model file (JSON)")->required()->check(CLI::ExistingFile);
@@ -30,6 +79,10 @@ void registerKinematics(CLI::App& app) {
   cmd->add_option("--points", points, "Points of the sweep")->check(CLI::Range(2, 100000))->capture_default_str();
   cmd->add_option("--set", sets, "Override a named parameter: NAME=VALUE (SI units)");
   cmd->add_option("--out", out, "Also write the curves as CSV (a .units.json beside it)");
+  cmd->add_option("--params", params,
+                  "Also the characteristics' exact derivatives at the design position with respect to these parameters: "
+                  "comma-separated names or patterns with '*' (hp_*: the coach's front hardpoints)");
+  cmd->add_option("--derivatives-out", derivatives_out, "With --params: write the derivatives as CSV (a .units.json beside it)");
   cmd->callback([] {
     KinematicsOptions o;
     o.coordinate = coordinate;
@@ -48,7 +101,12 @@ void registerKinematics(CLI::App& app) {
     }
     if (!out.empty() && (out.size() < 4 || out.substr(out.size() - 4) != ".csv"))
       throw InputError(out, "--out", "the curves are written as CSV: give a file ending in .csv");
+    if (!derivatives_out.empty() && params.empty())
+      throw InputError("", "--derivatives-out", "give --params: the parameters to differentiate with respect to");
+    if (!derivatives_out.empty() && (derivatives_out.size() < 4 || derivatives_out.substr(derivatives_out.size() - 4) != ".csv"))
+      throw InputError(derivatives_out, "--derivatives-out", "the derivatives are written as CSV: give a file ending in .csv");
     const Model m = loadModel(file, parseSets(sets));
+    if (!params.empty()) o.params = selectParameters(m, splitCommaList(params));
     const KinematicsResult r = suspensionKinematics(m, o);
     const double deg = 180.0 / M_PI;
     std::printf("%s: kinematics of tire %s over %s (bodywork and steering held)%s\n", m.name.c_str(), tire.c_str(),
@@ -64,6 +122,7 @@ void registerKinematics(CLI::App& app) {
                   p.dcamber_dtravel * deg, p.kingpin * deg, p.caster * deg, 1e3 * p.kingpin_offset);
     std::printf("  (toe: steer angle relative to the bodywork, positive left; camber positive with the top outwards; RC: "
                 "roll-centre height above the contact point; bump steer and camber gain per metre of travel)\n");
+    if (!r.params.empty()) printDerivatives(m, r, derivatives_out);
     if (out.empty()) return;
     const std::vector<std::string> names = {"q", "travel", "steer", "camber", "half_track", "contact_x", "roll_centre",
                                             "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster", "kingpin_offset"};

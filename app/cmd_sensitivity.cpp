@@ -77,7 +77,7 @@ void registerSensitivity(CLI::App& app) {
   static std::string method = "implicit";
   cmd->add_option("model", file, "Model file (JSON)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--maneuver", maneuver, "Maneuver file (JSON)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--params", params, "design (every parameter not marked \"design\": false), all, or a comma-separated list of names")->capture_default_str();
+  cmd->add_option("--params", params, "Comma-separated: design (every parameter not marked \"design\": false), all, names, or patterns with '*' (hp_*: the coach's front hardpoints)")->capture_default_str();
   cmd->add_option("--out", out, "Output folder: created, or replaced as a whole when it holds only an earlier sensitivity output (complete or unchanged)")->required();
   cmd->add_option("--rank-by", rank_by,
                   "What the ranking ranks on: coordinates (every joint coordinate, the paper's Table 2), objective (the "

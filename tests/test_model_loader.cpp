@@ -36,6 +36,26 @@ void expectError(const json& doc, std::initializer_list<std::string> fragments) 
   }
 }
 
+// Parameter expressions and hardpoints (tests/data/models/hardpoint-pendulum.json): bad ones name
+// the file, the JSON pointer, the character position and what was expected.
+TEST(ModelLoader, BadExpressionsNameTheirPointerAndPosition) {
+  std::ifstream in(std::string(CAMBER_SOURCE_DIR) + "/tests/data/models/hardpoint-pendulum.json");
+  const json good = json::parse(in);
+  EXPECT_NO_THROW(buildModel(good, "model.json"));
+  json d = good;
+  d["joints"][0]["point"][0] = "$px + $nope";
+  expectError(d, {"/joints/0/point/0", "at character 7", "unknown parameter \"nope\""});
+  d = good;
+  d["bodies"][0]["mass"] = "2 *";
+  expectError(d, {"/bodies/0/mass", "\"2 *\"", "found the end of the expression"});
+  d = good;
+  d["bodies"][0]["mass"] = "sqrt(-$half)";
+  expectError(d, {"/bodies/0/mass", "no finite value"});
+  d = good;
+  d["joints"][0]["point"][1] = true;
+  expectError(d, {"/joints/0/point/1", "expected a number, a parameter reference"});
+}
+
 TEST(ModelLoader, ValidModelLoads) {
   const Model m = buildModel(pendulum(), "model.json");
   EXPECT_EQ(m.nq(), 1);

@@ -120,15 +120,8 @@ TEST(Sensitivity, DependentSensitivitiesSatisfyTheConstraints) {
 namespace camber {
 namespace {
 
-std::string coachFile() { return std::string(CAMBER_SOURCE_DIR) + "/models/coach/coach.json"; }
-Maneuver coachManeuver(const std::string& stem, double t_end, double rtol) {
-  Maneuver man = loadManeuver(std::string(CAMBER_SOURCE_DIR) + "/models/maneuvers/" + stem + ".json");
-  man.t_end = t_end;
-  man.dt_out = 0.01;
-  man.integrator.rtol = rtol;
-  man.integrator.atol = 1e-2 * rtol;
-  return man;
-}
+using test::coachFile;
+using test::coachManeuver;
 
 // AD on the coach (rtol 1e-9) against central differences of whole runs (equilibrium included).
 // The differenced runs take rtol fd_rtol: through a transient, at 1e-9 their integration noise,
@@ -137,28 +130,9 @@ Maneuver coachManeuver(const std::string& stem, double t_end, double rtol) {
 void coachAgainstFiniteDifferences(const std::string& stem, double t_end, const std::string& param,
                                    const std::vector<std::string>& channels, double rel_step, double tol,
                                    double fd_rtol = 1e-11) {
-  const Maneuver man = coachManeuver(stem, t_end, 1e-9);
-  const Maneuver fd_man = coachManeuver(stem, t_end, fd_rtol);
-  const Model m = applyManeuver(loadModel(coachFile()), man);
-  const SensitivityResult r = simulateWithSensitivities(m, maneuverOptions(man), selectParameters(m, {param}));
-  const double b = m.parameters[static_cast<size_t>(m.findParameter(param))].value, h = rel_step * std::abs(b);
-  const SimulationResult rp = simulate(applyManeuver(loadModel(coachFile(), {{param, b + h}}), fd_man), maneuverOptions(fd_man));
-  const SimulationResult rm = simulate(applyManeuver(loadModel(coachFile(), {{param, b - h}}), fd_man), maneuverOptions(fd_man));
-  for (const std::string& ch : channels) {
-    const auto& vp = test::channel(rp, ch);
-    const auto& vm = test::channel(rm, ch);
-    const auto* ad = r.find(0, ch);
-    ASSERT_NE(ad, nullptr) << ch;
-    double worst = 0, scale = 0;
-    for (size_t k = 0; k < vp.size(); ++k) {
-      const double fd = (vp[k] - vm[k]) / (2 * h);
-      worst = std::max(worst, std::abs((*ad)[k] - fd));
-      scale = std::max(scale, std::abs(fd));
-    }
-    EXPECT_GT(scale, 0.0) << ch;
-    EXPECT_LT(worst, tol * scale) << "coach " << stem << " d" << ch << "/d" << param << ": max |AD - FD| " << worst
-                                  << " of max |FD| " << scale;
-  }
+  const Model m = loadModel(coachFile());
+  const double b = m.parameters[static_cast<size_t>(m.findParameter(param))].value;
+  test::coachSensitivityAgainstFiniteDifferences(stem, t_end, param, channels, rel_step * std::abs(b), tol, fd_rtol);
 }
 
 // The initial sensitivities of a run that starts in equilibrium (implicit function theorem on

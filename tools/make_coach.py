@@ -183,6 +183,41 @@ STAB_R_DROP = [X_R - 0.60, 0.60, 0.50]  # drop-link eye on the axle carrier
 MR_RA = (TA_FRONT[0] - SPRING_RA_LO[0]) / (TA_FRONT[0] - TA_REAR[0])
 
 # ---------------------------------------------------------------------------------------------
+# Front hardpoints as named parameters (not design parameters: the paper's 19 stay the default
+# set). The left corner's coordinates; the right corner mirrors them ("-$hp_..._y"), so one
+# parameter moves both sides symmetrically. Values rounded as the file rounds points, so the
+# model is the same as with literal points.
+# ---------------------------------------------------------------------------------------------
+HP_WINDOW = 0.02  # m: each hardpoint's design window (bounds) is +-20 mm about its reference value
+HARDPOINTS = [  # (parameter prefix, point, coordinates that are parameters, what it is)
+    ("hp_lbj", LBJ, "xyz", "lower ball joint (lower wishbone / upright)"),
+    ("hp_ubj", UBJ, "xyz", "upper ball joint (upper wishbone / upright)"),
+    ("hp_la", LA_AXIS, "yz", "lower wishbone inner axis, a point on it (the axis stays along x)"),
+    ("hp_ua", UA_AXIS, "yz", "upper wishbone inner axis, a point on it (the axis stays along x)"),
+    ("hp_tro", STEER_L, "xyz", "track rod outer ball (steering arm of the upright)"),
+    ("hp_tri", RELAY_TIP, "xz", "track rods' inner ball (relay lever, on the centre line; both rods)"),
+]
+for prefix, point, coords, what in HARDPOINTS:
+    for c in coords:
+        i = "xyz".index(c)
+        PARAMS.append((prefix + "_" + c, r(point[i]), "m",
+                       "front hardpoint, left side (the right mirrors it): " + what + ", " + c + " coordinate "
+                       "in ground axes at the reference configuration"))
+        NOT_DESIGN = NOT_DESIGN + (prefix + "_" + c,)
+
+def hp(point, side="l"):
+    """The point with its hardpoint coordinates as parameter references (mirrored for side r)."""
+    for prefix, p, coords, _ in HARDPOINTS:
+        if p is point:
+            out = rv(point) if side == "l" else rv(mirror(point))
+            for c in coords:
+                i = "xyz".index(c)
+                ref = "$" + prefix + "_" + c
+                out[i] = ("-" + ref) if (side == "r" and c == "y") else ref
+            return out
+    raise KeyError(point)
+
+# ---------------------------------------------------------------------------------------------
 # Static design of the front corner: planar (y-z) four-bar kinematics of the double wishbone and
 # virtual work for a rotation of the lower wishbone, body fixed, tire load FZ_F at the contact point.
 # ---------------------------------------------------------------------------------------------
@@ -371,13 +406,13 @@ for s in ("l", "r"):
     m = (lambda p: p) if s == "l" else mirror
     joints += [
         {"name": "lower_arm_f" + s, "type": "revolute", "parent": "body_front", "child": "lower_arm_f" + s,
-         "point": rv(m(LA_AXIS)), "axis": [1, 0, 0], "description": "lower wishbone inner axis (bushings at x = +-0.22 m)"},
+         "point": hp(LA_AXIS, s), "axis": [1, 0, 0], "description": "lower wishbone inner axis (bushings at x = +-0.22 m)"},
         {"name": "upper_arm_f" + s, "type": "revolute", "parent": "body_front", "child": "upper_arm_f" + s,
-         "point": rv(m(UA_AXIS)), "axis": [1, 0, 0], "description": "upper wishbone inner axis (bushings at x = +-0.18 m)"},
+         "point": hp(UA_AXIS, s), "axis": [1, 0, 0], "description": "upper wishbone inner axis (bushings at x = +-0.18 m)"},
         {"name": "lower_ball_f" + s, "type": "spherical", "parent": "lower_arm_f" + s, "child": "upright_f" + s,
-         "point": rv(m(LBJ)), "description": "lower ball joint (tree joint of the upright)"},
+         "point": hp(LBJ, s), "description": "lower ball joint (tree joint of the upright)"},
         {"name": "upper_ball_f" + s, "type": "spherical", "parent": "upper_arm_f" + s, "child": "upright_f" + s,
-         "point": rv(m(UBJ)), "description": "upper ball joint (cut joint: closes the wishbone loop); kingpin inclination 7 deg, caster 3 deg"},
+         "point": hp(UBJ, s), "description": "upper ball joint (cut joint: closes the wishbone loop); kingpin inclination 7 deg, caster 3 deg"},
         {"name": "spin_f" + s, "type": "revolute", "parent": "upright_f" + s, "child": "wheel_f" + s,
          "point": rv(m(WC_F)), "axis": [0, 1, 0], "description": "wheel spin (positive rolls forward)"},
     ]
@@ -418,11 +453,11 @@ constraints = [
     {"name": "drag_link", "type": "distance", "body_a": "pitman_arm", "point_a": rv(PITMAN_END),
      "body_b": "relay_lever", "point_b": rv(RELAY_DRAG),
      "description": "drag link, fore-aft, from the pitman arm ball to the lateral arm of the relay lever (both ends on the bodywork: no bump steer from it)"},
-    {"name": "track_rod_l", "type": "distance", "body_a": "relay_lever", "point_a": rv(RELAY_TIP),
-     "body_b": "upright_fl", "point_b": rv(STEER_L),
+    {"name": "track_rod_l", "type": "distance", "body_a": "relay_lever", "point_a": hp(RELAY_TIP),
+     "body_b": "upright_fl", "point_b": hp(STEER_L),
      "description": "left track rod from the relay lever's rearward arm to the lower steering arm (0.30 m behind the kingpin, aimed at the rear axle centre: Ackermann)"},
-    {"name": "track_rod_r", "type": "distance", "body_a": "relay_lever", "point_a": rv(RELAY_TIP),
-     "body_b": "upright_fr", "point_b": rv(mirror(STEER_L)),
+    {"name": "track_rod_r", "type": "distance", "body_a": "relay_lever", "point_a": hp(RELAY_TIP),
+     "body_b": "upright_fr", "point_b": hp(STEER_L, "r"),
      "description": "right track rod, the mirror image of the left one"},
 ]
 for s in ("l", "r"):
@@ -493,7 +528,8 @@ doc = {
     "description": "The loaded coach of Callejo, Garcia de Jalon, Luque, Alvarez (section 2, Table 1): 17,048 kg, 15 DOF. Two-half bodywork with a torsion spring, front double wishbones with air springs, dampers and a stabilizer bar, steering by a driven pitman arm, drag link, relay lever and two track rods, rigid rear axle on four links with four air springs, four dampers and a bar, dual rear wheels, six PAC2002 tires, PI cruise control. Written by tools/make_coach.py; estimates and checks in docs/coach.md.",
     "units": "SI",
     "gravity": [0, 0, -9.81],
-    "parameters": {n: dict({"value": v, "unit": u, "description": d}, **({"design": False} if n in NOT_DESIGN else {}))
+    "parameters": {n: dict({"value": v, "unit": u, "description": d}, **({"design": False} if n in NOT_DESIGN else {}),
+                           **({"lower": r(v - HP_WINDOW), "upper": r(v + HP_WINDOW)} if n.startswith("hp_") else {}))
                    for n, v, u, d in PARAMS},
     "bodies": [body_json(b) for b in bodywork + others],
     "joints": joints,

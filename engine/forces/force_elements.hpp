@@ -89,6 +89,15 @@ template <class S>
 Vec3<S> bodyPoint(const Data<S>& d, int body, const Eigen::Vector3d& P) {
   return worldPoint(d, nodeOf(d, body), P);
 }
+// A spring-damper's end a (b: false) or b (true) in ground: a hardpoint in the scalar type when
+// the element is parametric, else the model's double geometry.
+template <class S>
+Vec3<S> springPoint(const Data<S>& d, size_t element, bool b) {
+  const ForceElement& e = d.model->forces[element];
+  const int n = nodeOf(d, b ? e.body_b : e.body_a);
+  if (e.parametric) return worldPoint(d, n, b ? d.force_pb[element] : d.force_pa[element]);
+  return worldPoint(d, n, b ? e.pb : e.pa);
+}
 template <class S>
 Vec3<S> bodyVector(const Data<S>& d, int body, const Eigen::Vector3d& u) {
   return worldVector(d, nodeOf(d, body), u);
@@ -134,8 +143,8 @@ ElementState<S> elementState(const Data<S>& d, size_t element) {
   ElementState<S> st;
   switch (e.kind) {
     case ForceElement::Kind::PointSpringDamper: {
-      const Vec3<S> Pa = detail::bodyPoint(d, e.body_a, e.pa);
-      const Vec3<S> Pb = detail::bodyPoint(d, e.body_b, e.pb);
+      const Vec3<S> Pa = detail::springPoint(d, element, false);
+      const Vec3<S> Pb = detail::springPoint(d, element, true);
       const Vec6<S> Za = detail::bodyVelocity(d, e.body_a), Zb = detail::bodyVelocity(d, e.body_b);
       const Vec3<S> va = Za.template head<3>() + Za.template tail<3>().cross(Pa);
       const Vec3<S> vb = Zb.template head<3>() + Zb.template tail<3>().cross(Pb);
@@ -271,8 +280,8 @@ void computeForces(Data<S>& d) {
       case ForceElement::Kind::PointSpringDamper: {
         // Tension F along the line from a to b: +F e on a, -F e on b.
         const ElementState<S> st = elementState(d, k);
-        const Vec3<S> Pa = detail::bodyPoint(d, e.body_a, e.pa);
-        const Vec3<S> Pb = detail::bodyPoint(d, e.body_b, e.pb);
+        const Vec3<S> Pa = detail::springPoint(d, k, false);
+        const Vec3<S> Pb = detail::springPoint(d, k, true);
         const Vec3<S> f = (Pb - Pa) * (st.force / st.length);
         detail::addPointForce(d, e.body_a, Pa, f);
         detail::addPointForce(d, e.body_b, Pb, Vec3<S>(-f));

@@ -173,15 +173,24 @@ bool JsonIn::boolean() const {
 Real JsonIn::real(const Model& m) const {
   if (j_->is_string()) {
     const std::string s = j_->get<std::string>();
-    if (s.empty() || s[0] != '$')
-      fail("expected a number or a parameter reference \"$name\", found \"" + s + "\"");
-    const int p = m.findParameter(s.substr(1));
-    if (p < 0) fail("unknown parameter \"" + s.substr(1) + "\" (declare it under /parameters)");
-    return Real{m.parameters[static_cast<size_t>(p)].value, p};
+    if (s.empty()) fail("expected a number, a parameter reference \"$name\" or an expression of parameters, found an empty string");
+    ExprPtr e;
+    try {
+      e = parseExpression(s, [&m](const std::string& n) { return m.findParameter(n); });
+    } catch (const ExpressionError& err) {
+      fail("in the expression \"" + s + "\" " + err.what());
+    }
+    std::vector<double> values;
+    for (const Parameter& p : m.parameters) values.push_back(p.value);
+    const double v = evaluate(*e, values);
+    if (!std::isfinite(v)) fail("the expression \"" + s + "\" has no finite value at the parameters' values (" + std::to_string(v) + ")");
+    if (e->op == Expr::Op::Param) return Real{v, e->param, nullptr};
+    if (e->op == Expr::Op::Const) return Real{v, -1, nullptr};
+    return Real{v, -1, e};
   }
   if (!j_->is_number())
-    fail(std::string("expected a number or a parameter reference \"$name\", found ") + j_->type_name());
-  return Real{number(), -1};
+    fail(std::string("expected a number, a parameter reference \"$name\" or an expression of parameters, found ") + j_->type_name());
+  return Real{number(), -1, nullptr};
 }
 
 Real3 JsonIn::real3(const Model& m) const {

@@ -39,11 +39,13 @@ class JsonIn {
   double positive() const;
   std::string string() const;
   bool boolean() const;
-  // A number, or "$name" referring to a declared parameter.
+  // A number, "$name" referring to a declared parameter, or an expression of parameters
+  // ("$track / 2 + 0.1", engine/model/expression.hpp); differentiated with respect to them.
   Real real(const Model& m) const;
   Real3 real3(const Model& m) const;
-  // Geometry: numbers or "$name" (a parameter's value taken at load time; geometry is not
-  // differentiated). Model pointer may be null when parameters are not allowed.
+  // Constant geometry (shapes, tire centres, measuring points): numbers, "$name" or
+  // expressions, taken at load time (not hardpoints: they do not follow later parameter
+  // changes). Model pointer may be null when parameters are not allowed.
   Eigen::Vector3d vec3(const Model* m = nullptr) const;
   Eigen::Vector3d unitVec3(const Model* m = nullptr) const;  // non-zero, normalised
   double constant(const Model* m) const;                      // number or "$name" at load time

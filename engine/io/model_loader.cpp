@@ -382,10 +382,14 @@ class Builder {
       const bool axial = jt.type == JointType::Revolute || jt.type == JointType::Prismatic ||
                          jt.type == JointType::Cylindrical || jt.type == JointType::Universal;
       jt.frame = jointFrame(j, &m_, axial);
-      if (j.has("point")) jt.point = j["point"].vec3(&m_);
-      else if (jt.type == JointType::Free || jt.type == JointType::Rigid || jt.type == JointType::Prismatic) {
+      if (j.has("point")) {
+        jt.point_r = j["point"].real3(m_);
+        jt.parametric = parametric(jt.point_r);
+        jt.point = m_.valueOf(jt.point_r);
+      } else if (jt.type == JointType::Free || jt.type == JointType::Rigid || jt.type == JointType::Prismatic) {
         const auto& c = m_.bodies[static_cast<size_t>(jt.child)].com;
         jt.point = {c[0].value, c[1].value, c[2].value};
+        for (size_t k = 0; k < 3; ++k) jt.point_r[k] = Real{jt.point(static_cast<Eigen::Index>(k)), -1, nullptr};
       } else {
         j.fail("missing required member \"point\"");
       }
@@ -425,6 +429,8 @@ class Builder {
           nd.parent = node;
           nd.axis = jt.frame.col(mo.axis);
           nd.point = jt.point;
+          nd.point_r = jt.point_r;
+          nd.parametric = jt.parametric;
           nd.joint = static_cast<int>(ji);
           node = static_cast<int>(m_.nodes.size());
           nd.path.push_back(node);
@@ -510,6 +516,7 @@ class Builder {
         r.kind = ConstraintRow::Kind::PointAlong;
         r.a = a; r.b = b; r.c = along_node;
         r.pa = jt.point; r.pb = jt.point; r.u = n;
+        r.pa_r = jt.point_r; r.pb_r = jt.point_r; r.parametric = jt.parametric;
         addRow(r, src);
       }
     };
@@ -548,9 +555,14 @@ class Builder {
       r.kind = ConstraintRow::Kind::Distance;
       r.a = nodeOf(bodyRef(c["body_a"]));
       r.b = nodeOf(bodyRef(c["body_b"]));
-      r.pa = c["point_a"].vec3(&m_);
-      r.pb = c["point_b"].vec3(&m_);
-      r.length = c.has("length") ? c["length"].real(m_) : Real{(r.pb - r.pa).norm(), -1};
+      r.pa_r = c["point_a"].real3(m_);
+      r.pb_r = c["point_b"].real3(m_);
+      r.parametric = parametric(r.pa_r) || parametric(r.pb_r);
+      r.pa = m_.valueOf(r.pa_r);
+      r.pb = m_.valueOf(r.pb_r);
+      // Without a length: the distance at the reference configuration (for hardpoints, as an
+      // expression of them, so the reference configuration stays assembled).
+      r.length = c.has("length") ? c["length"].real(m_) : distanceReal(r.pa_r, r.pb_r);
       if (!(r.length.value > 0)) c.fail("distance constraint length must be positive [m]");
       addRow(r, static_cast<int>(m_.constraints.size()) - 1);
     }
@@ -606,12 +618,15 @@ class Builder {
         e.kind = ForceElement::Kind::PointSpringDamper;
         e.body_a = bodyRef(f["body_a"]);
         e.body_b = bodyRef(f["body_b"]);
-        e.pa = f["point_a"].vec3(&m_);
-        e.pb = f["point_b"].vec3(&m_);
+        e.pa_r = f["point_a"].real3(m_);
+        e.pb_r = f["point_b"].real3(m_);
+        e.parametric = parametric(e.pa_r) || parametric(e.pb_r);
+        e.pa = m_.valueOf(e.pa_r);
+        e.pb = m_.valueOf(e.pb_r);
         if ((e.pa - e.pb).norm() < 1e-9) f.fail("spring-damper end points coincide at the reference configuration");
         e.stiffness = f.has("stiffness") ? f["stiffness"].real(m_) : Real{};
         if (e.stiffness.value < 0) f["stiffness"].fail("stiffness must not be negative [N/m]");
-        e.free_length = f.has("free_length") ? f["free_length"].real(m_) : Real{(e.pa - e.pb).norm(), -1};
+        e.free_length = f.has("free_length") ? f["free_length"].real(m_) : distanceReal(e.pa_r, e.pb_r);
         if (!(e.free_length.value > 0)) f["free_length"].fail("free length must be positive [m]");
         if (f.has("damping") && f.has("damper_table")) f.fail("give either damping or damper_table, not both");
         if (f.has("damping")) e.damping = f["damping"].real(m_);

@@ -1,9 +1,11 @@
 #include "engine/kinematics/suspension.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "engine/core/errors.hpp"
+#include "engine/core/forward_ad.hpp"
 #include "engine/multibody/partition.hpp"
 #include "engine/multibody/semi_recursive.hpp"
 
@@ -15,22 +17,29 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // The wheel's geometry at the current configuration, in bodywork axes relative to its origin:
 // centre, spin axis (unit, pointing left), the disk's lowest point (radius R0), and their
 // rates per unit rate of the swept coordinate (d.zd set accordingly, body velocities computed).
+// In the scalar type: double for the curves, Fwd for their derivatives with respect to
+// parameters (hardpoints) at the design position.
+template <class S>
 struct WheelState {
-  Eigen::Vector3d c, a, p, dc, da, dp;
+  Vec3<S> c, a, p, dc, da, dp;
 };
 
-WheelState wheelState(const Data<double>& d, int wheel_node, int body_node, const ForceElement& e) {
-  const Eigen::Matrix3d Rb = d.R[static_cast<size_t>(body_node)];
-  const Eigen::Vector3d ob = worldPoint(d, body_node, Eigen::Vector3d(Eigen::Vector3d::Zero()));
-  const Eigen::Vector3d C = worldPoint(d, wheel_node, e.pa);
-  const Eigen::Vector3d a = worldVector(d, wheel_node, e.axis).normalized();
+template <class S>
+WheelState<S> wheelState(const Data<S>& d, int wheel_node, int body_node, const ForceElement& e) {
+  using std::sqrt;
+  const Mat3<S> Rb = d.R[static_cast<size_t>(body_node)];
+  const Vec3<S> ob = worldPoint(d, body_node, Eigen::Vector3d(Eigen::Vector3d::Zero()));
+  const Vec3<S> C = worldPoint(d, wheel_node, e.pa);
+  Vec3<S> a = worldVector(d, wheel_node, e.axis);
+  a /= S(sqrt(a.dot(a)));
   // The lowest point of the disk: down the wheel plane's steepest direction by R0.
-  const Eigen::Vector3d up = Rb.col(2);
-  const Eigen::Vector3d w = (up - up.dot(a) * a).normalized();
+  const Vec3<S> up = Rb.col(2);
+  Vec3<S> w = up - a * up.dot(a);
+  w /= S(sqrt(w.dot(w)));
   const double R0 = e.tire->UNLOADED_RADIUS;
-  const Eigen::Vector3d P = C - R0 * w;
-  const Eigen::Vector3d omega = angularVelocity(d, wheel_node);
-  WheelState s;
+  const Vec3<S> P = C - w * R0;
+  const Vec3<S> omega = angularVelocity(d, wheel_node);
+  WheelState<S> s;
   s.c = Rb.transpose() * (C - ob);
   s.a = Rb.transpose() * a;
   s.p = Rb.transpose() * (P - ob);
@@ -39,9 +48,81 @@ WheelState wheelState(const Data<double>& d, int wheel_node, int body_node, cons
   // (the spin rate is zero), plus the sliding of w along the rim, which stays in the wheel plane
   // and along w: its front-view direction is the material point's to first order in camber.
   s.dc = Rb.transpose() * pointVelocity(d, wheel_node, C);
-  s.da = Rb.transpose() * omega.cross(a);
+  s.da = Rb.transpose() * Vec3<S>(omega.cross(a));
   s.dp = Rb.transpose() * pointVelocity(d, wheel_node, P);
   return s;
+}
+
+// What one sweep needs besides the workspace.
+struct Sweep {
+  int body_node = -1, wheel_node = -1, carrier_node = -1;
+  double side = 1.0;
+  const ForceElement* tire = nullptr;
+  const Joint* balls[2] = {nullptr, nullptr};  // set when the carrier has a kingpin
+};
+
+template <class S>
+struct PointValues {
+  S travel_abs, steer, camber, half_track, contact_x, roll_centre, dsteer, dcamber, kingpin, caster, offset;
+};
+
+// The characteristics at the current configuration (positions and rates solved). travel_abs:
+// the wheel centre's height in bodywork axes (the caller takes it relative to the reference).
+template <class S>
+PointValues<S> measure(const Data<S>& d, const Sweep& w) {
+  using std::asin;
+  using std::atan2;
+  using std::sqrt;
+  const WheelState<S> s = wheelState(d, w.wheel_node, w.body_node, *w.tire);
+  PointValues<S> pt;
+  const double side = w.side;
+  pt.travel_abs = s.c.z();
+  // Steer about the bodywork's z (as the steer.<tire> channel) and camber from the axis.
+  const S ax = s.a.x(), ay = s.a.y(), az = s.a.z();
+  pt.steer = atan2(S(-ax), ay);
+  pt.camber = S(-side * asin(az));
+  pt.half_track = S(side * s.p.y());
+  pt.contact_x = s.p.x();
+  const S dtravel = s.dc.z();
+  const S dsteer = (-s.da.x() * ay + ax * s.da.y()) / (ax * ax + ay * ay);
+  const S dcamber = -side * s.da.z() / S(sqrt(S(1.0 - az * az)));
+  pt.dsteer = value(dtravel) != 0 ? S(dsteer / dtravel) : S(kNaN);
+  pt.dcamber = value(dtravel) != 0 ? S(dcamber / dtravel) : S(kNaN);
+  // Roll centre: the line through the contact point perpendicular to its front-view path.
+  pt.roll_centre = value(s.dp.z()) != 0 ? S(s.p.y() * s.dp.y() / s.dp.z()) : S(kNaN);
+  pt.kingpin = pt.caster = pt.offset = S(kNaN);
+  if (w.balls[0]) {
+    const Mat3<S> Rb = d.R[static_cast<size_t>(w.body_node)];
+    const Vec3<S> ob = worldPoint(d, w.body_node, Eigen::Vector3d(Eigen::Vector3d::Zero()));
+    // The ball joints' points (hardpoints in the scalar type) on the carrier.
+    Vec3<S> A = Rb.transpose() * (worldPoint(d, w.carrier_node, Vec3<S>(d.val(w.balls[0]->point_r))) - ob);
+    Vec3<S> B = Rb.transpose() * (worldPoint(d, w.carrier_node, Vec3<S>(d.val(w.balls[1]->point_r))) - ob);
+    if (value(A.z()) > value(B.z())) std::swap(A, B);  // A lower, B upper
+    const Vec3<S> u = B - A;
+    pt.kingpin = atan2(S(-side * u.y()), u.z());
+    pt.caster = atan2(S(-u.x()), u.z());
+    const Vec3<S> G = A + u * S((s.p.z() - A.z()) / u.z());
+    pt.offset = S(side * (s.p.y() - G.y()));
+  }
+  return pt;
+}
+
+// The characteristics as numbers: their values (get = identity) or one direction's derivatives.
+template <class S, class Get>
+KinematicsPoint asPoint(const PointValues<S>& v, Get get) {
+  KinematicsPoint pt;
+  pt.travel = get(v.travel_abs);
+  pt.steer = get(v.steer);
+  pt.camber = get(v.camber);
+  pt.half_track = get(v.half_track);
+  pt.contact_x = get(v.contact_x);
+  pt.roll_centre = get(v.roll_centre);
+  pt.dsteer_dtravel = get(v.dsteer);
+  pt.dcamber_dtravel = get(v.dcamber);
+  pt.kingpin = get(v.kingpin);
+  pt.caster = get(v.caster);
+  pt.kingpin_offset = get(v.offset);
+  return pt;
 }
 
 }  // namespace
@@ -65,9 +146,12 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
   if (!(o.points >= 2)) throw InputError("", "--points", "at least 2 points");
   if (!(o.to > o.from)) throw InputError("", "--range", "expected FROM:TO with FROM < TO");
 
-  const int body_node = m.bodies[static_cast<size_t>(m.vehicle.bodywork)].node;
-  const int wheel_node = m.bodies[static_cast<size_t>(tire->body_a)].node;
-  const double side = tire->side == TireSide::Left ? 1.0 : -1.0;
+  Sweep w;
+  w.body_node = m.bodies[static_cast<size_t>(m.vehicle.bodywork)].node;
+  w.wheel_node = m.bodies[static_cast<size_t>(tire->body_a)].node;
+  w.side = tire->side == TireSide::Left ? 1.0 : -1.0;
+  w.tire = tire;
+  const int body_node = w.body_node;
   // The ball joints of the wheel carrier (the spin joint's parent), if it hangs on two.
   int carrier = -1;
   for (const Joint& j : m.joints)
@@ -81,6 +165,9 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
   if (out.has_kingpin) {
     out.kingpin_joints[0] = balls[0]->name;
     out.kingpin_joints[1] = balls[1]->name;
+    w.balls[0] = balls[0];
+    w.balls[1] = balls[1];
+    w.carrier_node = m.bodies[static_cast<size_t>(carrier)].node;
   }
 
   Data<double> d(m);
@@ -104,6 +191,7 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
   for (int n : m.nodes[static_cast<size_t>(body_node)].path)
     if (!independent(n))
       throw InputError(m.file, "/vehicle/bodywork", "the bodywork's pose cannot be held while " + o.coordinate + " moves");
+  const Eigen::VectorXd z_ref = d.z;  // the reference configuration (the assembled design position)
   solvePosition(d, 0.0);
   auto rates = [&] {
     d.zd.setZero();
@@ -111,7 +199,7 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
     solveVelocity(d);
   };
   rates();
-  const WheelState ref = wheelState(d, wheel_node, body_node, *tire);
+  const double travel_ref = measure(d, w).travel_abs;
 
   for (int i = 0; i < o.points; ++i) {
     const double q = o.from + (o.to - o.from) * i / (o.points - 1);
@@ -123,38 +211,38 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
                                     out.coordinate_unit + ": " + e.what());
     }
     rates();
-    const WheelState s = wheelState(d, wheel_node, body_node, *tire);
-    KinematicsPoint pt;
+    KinematicsPoint pt = asPoint(measure(d, w), [](double x) { return x; });
     pt.q = q;
-    pt.travel = s.c.z() - ref.c.z();
-    // Steer about the bodywork's z (as the steer.<tire> channel) and camber from the axis.
-    const double ax = s.a.x(), ay = s.a.y(), az = s.a.z();
-    pt.steer = std::atan2(-ax, ay);
-    pt.camber = -side * std::asin(std::clamp(az, -1.0, 1.0));
-    pt.half_track = side * s.p.y();
-    pt.contact_x = s.p.x();
-    const double dtravel = s.dc.z();
-    const double dsteer = (-s.da.x() * ay + ax * s.da.y()) / (ax * ax + ay * ay);
-    const double dcamber = -side * s.da.z() / std::sqrt(std::max(1e-300, 1.0 - az * az));
-    pt.dsteer_dtravel = dtravel != 0 ? dsteer / dtravel : kNaN;
-    pt.dcamber_dtravel = dtravel != 0 ? dcamber / dtravel : kNaN;
-    // Roll centre: the line through the contact point perpendicular to its front-view path.
-    pt.roll_centre = s.dp.z() != 0 ? s.p.y() * s.dp.y() / s.dp.z() : kNaN;
-    pt.kingpin = pt.caster = pt.kingpin_offset = kNaN;
-    if (out.has_kingpin) {
-      const Eigen::Matrix3d Rb = d.R[static_cast<size_t>(body_node)];
-      const Eigen::Vector3d ob = worldPoint(d, body_node, Eigen::Vector3d(Eigen::Vector3d::Zero()));
-      const int cn = m.bodies[static_cast<size_t>(carrier)].node;
-      Eigen::Vector3d A = Rb.transpose() * (worldPoint(d, cn, balls[0]->point) - ob);
-      Eigen::Vector3d B = Rb.transpose() * (worldPoint(d, cn, balls[1]->point) - ob);
-      if (A.z() > B.z()) std::swap(A, B);  // A lower, B upper
-      const Eigen::Vector3d u = B - A;
-      pt.kingpin = std::atan2(-side * u.y(), u.z());
-      pt.caster = std::atan2(-u.x(), u.z());
-      const Eigen::Vector3d G = A + u * ((s.p.z() - A.z()) / u.z());
-      pt.kingpin_offset = side * (s.p.y() - G.y());
-    }
+    pt.travel -= travel_ref;
     out.points.push_back(pt);
+  }
+
+  // Derivatives at the design position with respect to parameters (hardpoints): the same
+  // computation in forward AD with one direction per parameter, in chunks of the type's width.
+  // At the reference configuration every loop is closed whatever the hardpoints (the model's
+  // points are given there), so the design position stays the reference and travel there is 0.
+  for (size_t c0 = 0; c0 < o.params.size(); c0 += kForwardDirections) {
+    const size_t nc = std::min(o.params.size() - c0, static_cast<size_t>(kForwardDirections));
+    Data<Fwd> f(m);
+    f.part = d.part;
+    for (size_t j = 0; j < nc; ++j) f.params[static_cast<size_t>(o.params[c0 + j])].derivatives()(static_cast<Eigen::Index>(j)) = 1.0;
+    resolveConstants(f);
+    for (Eigen::Index c = 0; c < z_ref.size(); ++c) f.z(c) = Fwd(z_ref(c));
+    try {
+      solvePosition(f, 0.0);
+    } catch (const NumericalError& e) {
+      throw NumericalError(0.0, std::string("the loops cannot be closed at the design position for the derivatives: ") + e.what());
+    }
+    f.zd.setZero();
+    f.zd(k) = Fwd(1.0);
+    solveVelocity(f);
+    const PointValues<Fwd> v = measure(f, w);
+    for (size_t j = 0; j < nc; ++j) {
+      const Eigen::Index jj = static_cast<Eigen::Index>(j);
+      // travel: of the absolute height (0, see above)
+      out.derivatives.push_back(asPoint(v, [jj](const Fwd& x) { return x.derivatives()(jj); }));
+      out.params.push_back(o.params[c0 + j]);
+    }
   }
   return out;
 }

@@ -33,6 +33,10 @@ struct KinematicsOptions {
   std::string tire;        // the tire whose wheel is reported
   double from = 0, to = 0; // the coordinate's range [its unit: rad or m]
   int points = 21;
+  // Parameters (hardpoints) to differentiate the characteristics at the design position with
+  // respect to (KinematicsResult::derivatives): exact, by forward AD through the position and
+  // velocity problems.
+  std::vector<int> params;
 };
 
 struct KinematicsPoint {
@@ -51,6 +55,11 @@ struct KinematicsResult {
   bool has_kingpin = false;
   std::string kingpin_joints[2];
   std::vector<KinematicsPoint> points;
+  // With KinematicsOptions::params: derivatives[j] holds d(characteristic)/d(parameter params[j])
+  // at the design position (the reference configuration, q = 0), field by field (q and travel
+  // are 0 there by construction), in the field's unit per the parameter's unit.
+  std::vector<int> params;
+  std::vector<KinematicsPoint> derivatives;
 };
 
 // InputError when the model has no vehicle block, the coordinate or tire is unknown, or the

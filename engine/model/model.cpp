@@ -2,6 +2,8 @@
 
 #include "engine/model/time_function.hpp"
 
+#include <cmath>
+
 namespace camber {
 
 int Model::findBody(const std::string& n) const {
@@ -27,6 +29,77 @@ std::string Model::coordName(int k) const {
 
 void Model::setParameter(int index, double value) {
   parameters[static_cast<size_t>(index)].value = value;
+  if (hasParametricGeometry()) refreshGeometry();
+}
+
+bool parametric(const Real3& r) { return r[0].parametric() || r[1].parametric() || r[2].parametric(); }
+
+ExprPtr toExpr(const Real& r) {
+  if (r.expr) return r.expr;
+  if (r.param >= 0) return exprParam(r.param);
+  return exprConst(r.value);
+}
+
+Real distanceReal(const Real3& a, const Real3& b) {
+  Real out;
+  if (!parametric(a) && !parametric(b)) {
+    out.value = Eigen::Vector3d(b[0].value - a[0].value, b[1].value - a[1].value, b[2].value - a[2].value).norm();
+    return out;
+  }
+  ExprPtr sum;
+  for (int i = 0; i < 3; ++i) {
+    ExprPtr d = exprBinary(Expr::Op::Sub, toExpr(b[static_cast<size_t>(i)]), toExpr(a[static_cast<size_t>(i)]));
+    auto sq = std::make_shared<Expr>();
+    sq->op = Expr::Op::Pow;
+    sq->c = 2.0;
+    sq->a = d;
+    sum = sum ? exprBinary(Expr::Op::Add, sum, sq) : ExprPtr(sq);
+  }
+  out.expr = exprUnary(Expr::Op::Sqrt, sum);
+  double v2 = 0;
+  for (size_t i = 0; i < 3; ++i) v2 += (b[i].value - a[i].value) * (b[i].value - a[i].value);
+  out.value = std::sqrt(v2);
+  return out;
+}
+
+double Model::valueOf(const Real& r) const {
+  if (r.param >= 0) return parameters[static_cast<size_t>(r.param)].value;
+  if (!r.expr) return r.value;
+  std::vector<double> v;
+  v.reserve(parameters.size());
+  for (const Parameter& p : parameters) v.push_back(p.value);
+  return evaluate(*r.expr, v);
+}
+
+Eigen::Vector3d Model::valueOf(const Real3& r) const { return {valueOf(r[0]), valueOf(r[1]), valueOf(r[2])}; }
+
+bool Model::hasParametricGeometry() const {
+  for (const Joint& j : joints)
+    if (j.parametric) return true;
+  for (const ConstraintRow& r : rows)
+    if (r.parametric) return true;
+  for (const ForceElement& e : forces)
+    if (e.parametric) return true;
+  return false;
+}
+
+void Model::refreshGeometry() {
+  for (Joint& j : joints)
+    if (j.parametric) j.point = valueOf(j.point_r);
+  for (Node& n : nodes)
+    if (n.parametric) n.point = valueOf(n.point_r);
+  for (ConstraintRow& r : rows) {
+    if (!r.parametric) continue;
+    r.pa = valueOf(r.pa_r);
+    r.pb = valueOf(r.pb_r);
+    if (r.kind == ConstraintRow::Kind::Distance) r.length.value = valueOf(r.length);
+  }
+  for (ForceElement& e : forces) {
+    if (!e.parametric) continue;
+    e.pa = valueOf(e.pa_r);
+    e.pb = valueOf(e.pb_r);
+    e.free_length.value = valueOf(e.free_length);
+  }
 }
 
 void prepareSpline(TimeFunction& fn) {

@@ -15,18 +15,30 @@
 
 #include <Eigen/Core>
 
+#include "engine/model/expression.hpp"
 #include "engine/road/road.hpp"
 #include "engine/tires/tir_file.hpp"
 
 namespace camber {
 
-// A numeric model value: a constant, or a reference to a named parameter (the one way values
-// enter the model, so that later stages can differentiate with respect to them).
+// A numeric model value: a constant, a reference to a named parameter, or an expression of
+// parameters (the one way values enter the model, so that later stages can differentiate with
+// respect to them).
 struct Real {
+  Real() = default;
+  Real(double v, int p = -1, ExprPtr e = nullptr) : value(v), param(p), expr(std::move(e)) {}
   double value = 0.0;  // value at load time (the parameter's value when param >= 0)
   int param = -1;      // index into Model::parameters, or -1 for a constant
+  ExprPtr expr;        // an expression of parameters (then param is -1), e.g. "$track / 2"
+  bool parametric() const { return param >= 0 || expr != nullptr; }
 };
 using Real3 = std::array<Real, 3>;
+bool parametric(const Real3& r);
+// An expression tree of a Real (a constant, a parameter or its expression).
+ExprPtr toExpr(const Real& r);
+// |b − a| as a Real: a constant when neither point depends on a parameter, else an expression
+// (the default length of a distance constraint or a spring between parametric hardpoints).
+Real distanceReal(const Real3& a, const Real3& b);
 
 struct Parameter {
   std::string name, unit, description;
@@ -73,6 +85,10 @@ struct Node {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  // point on a rotation axis, parent-node frame
   int joint = -1;                        // user joint this mobility belongs to
   std::vector<int> path;                 // this node and all its ancestors, root last
+  // A hardpoint: the point as parameter expressions (parametric: it depends on a parameter;
+  // Data::node_point then holds it in the scalar type and `point` its current value).
+  Real3 point_r;
+  bool parametric = false;
 };
 
 enum class JointType { Revolute, Prismatic, Cylindrical, Spherical, Universal, Free, Rigid };
@@ -82,6 +98,8 @@ struct Joint {
   JointType type = JointType::Revolute;
   int parent = -1, child = -1;           // body indices, -1 = ground
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Real3 point_r;                         // the point as given (parameter expressions allowed)
+  bool parametric = false;               // the point depends on a parameter (a hardpoint)
   Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();  // columns: joint x, y, z (z = axis)
   bool cut = false;                      // closes a loop: becomes constraint equations
   std::vector<int> coords;               // coordinates (= nodes) of a tree joint
@@ -102,6 +120,10 @@ struct ConstraintRow {
   Real length;                   // Distance only
   double value = 0.0;            // Dot only
   int source = -1;               // index into Model::constraints
+  // Hardpoints: pa and pb as parameter expressions; parametric when either depends on a
+  // parameter (Data::row_pa/row_pb then hold them in the scalar type, pa/pb their values).
+  Real3 pa_r, pb_r;
+  bool parametric = false;
 };
 
 struct Constraint {
@@ -153,6 +175,10 @@ struct ForceElement {
   std::string name;
   int body_a = -1, body_b = -1;        // body indices (-1 ground)
   Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
+  // PointSpringDamper: its end points as parameter expressions (spring seats, damper mounts as
+  // hardpoints; Data::force_pa/force_pb in the scalar type when parametric).
+  Real3 pa_r, pb_r;
+  bool parametric = false;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX(), ref = Eigen::Vector3d::UnitY();
   Real stiffness, free_length, damping, preload;
   std::vector<double> damper_v, damper_f;  // tabulated damper force(velocity), if not empty
@@ -236,8 +262,15 @@ struct Model {
   int findBody(const std::string& n) const;
   int findParameter(const std::string& n) const;
   std::string coordName(int k) const;  // "<joint>.<coordinate>"
-  // Set a named parameter's value (and every Real that refers to it).
+  // Set a named parameter's value, and the current values of the hardpoints that depend on it.
   void setParameter(int index, double value);
+  // The value of a Real or Real3 at the parameters' current values.
+  double valueOf(const Real& r) const;
+  Eigen::Vector3d valueOf(const Real3& r) const;
+  // Recompute the double geometry of every parametric hardpoint (joint, node, constraint and
+  // spring points, default lengths) from the parameters' current values.
+  void refreshGeometry();
+  bool hasParametricGeometry() const;
 };
 
 }  // namespace camber

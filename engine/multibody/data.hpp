@@ -41,6 +41,10 @@ struct Data {
   std::vector<Vec3<S>> com_local;
   std::vector<Mat3<S>> inertia_local;
   Vec3<S> gravity;
+  // Hardpoints in the scalar type (resolveConstants()): the points of parametric nodes,
+  // constraint rows and spring-dampers, indexed like Model::nodes, rows and forces (entries of
+  // non-parametric ones are not used: those take the model's double geometry).
+  std::vector<Vec3<S>> node_point, row_pa, row_pb, force_pa, force_pb;
 
   // Joint coordinates, their rates and accelerations (all n of them).
   double t = 0.0;
@@ -94,7 +98,10 @@ struct Data {
   VecX<S> Qz, kvec, Qhat, zdd_i;
   Eigen::LLT<MatX<S>> llt;
 
-  S val(const Real& r) const { return r.param >= 0 ? params[static_cast<size_t>(r.param)] : S(r.value); }
+  S val(const Real& r) const {
+    if (r.expr) return evaluate(*r.expr, params);
+    return r.param >= 0 ? params[static_cast<size_t>(r.param)] : S(r.value);
+  }
   Vec3<S> val(const Real3& r) const { return Vec3<S>(val(r[0]), val(r[1]), val(r[2])); }
 };
 

@@ -69,8 +69,8 @@ PartitionInfo assemble(Data<double>& d, double t, const SolverOptions& o) {
     for (size_t i = 0; i < j.coords.size(); ++i) {
       d.z(j.coords[i]) = d.val(j.initial[i]);
       d.zd(j.coords[i]) = d.val(j.initial_rate[i]);
-      rate_given[static_cast<size_t>(j.coords[i])] = j.initial_rate[i].param >= 0 || j.initial_rate[i].value != 0.0;
-      value_given[static_cast<size_t>(j.coords[i])] = j.initial[i].param >= 0 || j.initial[i].value != 0.0;
+      rate_given[static_cast<size_t>(j.coords[i])] = j.initial_rate[i].parametric() || j.initial_rate[i].value != 0.0;
+      value_given[static_cast<size_t>(j.coords[i])] = j.initial[i].parametric() || j.initial[i].value != 0.0;
     }
   }
   PartitionInfo info;

@@ -76,6 +76,32 @@ void resolveConstants(Data<S>& d) {
     d.inertia_local.push_back(J);
   }
   d.gravity = d.val(m.gravity_real);
+  // Hardpoints.
+  auto resolve = [&d](std::vector<Vec3<S>>& out, size_t n, auto parametric, auto point) {
+    out.assign(n, Vec3<S>::Zero());
+    for (size_t i = 0; i < n; ++i)
+      if (parametric(i)) out[i] = d.val(point(i));
+  };
+  resolve(d.node_point, m.nodes.size(), [&](size_t i) { return m.nodes[i].parametric; },
+          [&](size_t i) -> const Real3& { return m.nodes[i].point_r; });
+  resolve(d.row_pa, m.rows.size(), [&](size_t i) { return m.rows[i].parametric; },
+          [&](size_t i) -> const Real3& { return m.rows[i].pa_r; });
+  resolve(d.row_pb, m.rows.size(), [&](size_t i) { return m.rows[i].parametric; },
+          [&](size_t i) -> const Real3& { return m.rows[i].pb_r; });
+  resolve(d.force_pa, m.forces.size(), [&](size_t i) { return m.forces[i].parametric; },
+          [&](size_t i) -> const Real3& { return m.forces[i].pa_r; });
+  resolve(d.force_pb, m.forces.size(), [&](size_t i) { return m.forces[i].parametric; },
+          [&](size_t i) -> const Real3& { return m.forces[i].pb_r; });
+}
+
+// The ground position of a constraint row's point a (b: false) or b (true): from the model's
+// double geometry, or from its hardpoint in the scalar type when the row is parametric.
+template <class S>
+Vec3<S> rowPoint(const Data<S>& d, size_t i, bool b) {
+  const ConstraintRow& cr = d.model->rows[i];
+  const int n = b ? cr.b : cr.a;
+  if (cr.parametric) return worldPoint(d, n, b ? d.row_pb[i] : d.row_pa[i]);
+  return worldPoint(d, n, b ? cr.pb : cr.pa);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -92,7 +118,15 @@ void positionKinematics(Data<S>& d) {
     const Mat3<S> Rp = root ? Mat3<S>::Identity() : d.R[pk];
     const Vec3<S> pp = root ? Vec3<S>::Zero() : d.p[pk];
     const Vec3<S> u = timesConstant(Rp, nd.axis);  // joint axis in ground
-    if (nd.kind == Node::Kind::Revolute) {
+    if (nd.kind == Node::Kind::Revolute && nd.parametric) {
+      // The same about a hardpoint that depends on parameters (the point in the scalar type).
+      const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
+      const Vec3<S>& r = d.node_point[k];
+      d.R[k] = Rp * Rot;
+      const Vec3<S> rg = Rp * r + pp;
+      d.p[k] = rg - d.R[k] * r;
+      d.b[k] << rg.cross(u), u;
+    } else if (nd.kind == Node::Kind::Revolute) {
       // Rotation about the axis through `point`: x_parent = Rot (x - r) + r.
       const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
       const Eigen::Vector3d& r = nd.point;
@@ -135,8 +169,8 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
     switch (cr.kind) {
       case ConstraintRow::Kind::PointAlong: {
         // Φ = (P_b - P_a) · n_c;  Φ̇ = (v_b - v_a)·n + d·(ω_c × n).
-        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa);
-        const Vec3<S> Pb = worldPoint(d, cr.b, cr.pb);
+        const Vec3<S> Pa = rowPoint(d, i, false);
+        const Vec3<S> Pb = rowPoint(d, i, true);
         const Vec3<S> n = worldVector(d, cr.c, cr.u);
         const Vec3<S> dv = Pb - Pa;
         d.phi(r) = dv.dot(n);
@@ -163,8 +197,8 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
       }
       case ConstraintRow::Kind::Distance: {
         // Φ = ½(|P_b - P_a|² - L²);  Φ̇ = d · (v_b - v_a).
-        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa);
-        const Vec3<S> Pb = worldPoint(d, cr.b, cr.pb);
+        const Vec3<S> Pa = rowPoint(d, i, false);
+        const Vec3<S> Pb = rowPoint(d, i, true);
         const Vec3<S> dv = Pb - Pa;
         const S L = d.val(cr.length);
         d.phi(r) = S(0.5) * (dv.dot(dv) - L * L);
@@ -267,7 +301,7 @@ VecX<double> constraintRoundingScales(const Data<S>& d) {
     switch (cr.kind) {
       case ConstraintRow::Kind::PointAlong: {
         // (P_b - P_a)·n: the rounding of both ground points and of their difference.
-        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa), Pb = worldPoint(d, cr.b, cr.pb);
+        const Vec3<S> Pa = rowPoint(d, i, false), Pb = rowPoint(d, i, true);
         s = mag(Pa) + mag(Pb) + mag(Vec3<S>(Pb - Pa));
         break;
       }
@@ -276,7 +310,7 @@ VecX<double> constraintRoundingScales(const Data<S>& d) {
         break;
       case ConstraintRow::Kind::Distance: {
         // ½(|d|² - L²), d = P_b - P_a: |d| times the rounding of d, plus that of the squares.
-        const Vec3<S> Pa = worldPoint(d, cr.a, cr.pa), Pb = worldPoint(d, cr.b, cr.pb);
+        const Vec3<S> Pa = rowPoint(d, i, false), Pb = rowPoint(d, i, true);
         const double dl = mag(Vec3<S>(Pb - Pa)), L = value(d.val(cr.length));
         s = dl * (mag(Pa) + mag(Pb)) + dl * dl + L * L;
         break;
@@ -336,8 +370,17 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   int corrections_left = -1;  // AD scalars: corrections still to take after convergence
   if constexpr (ForwardAD<S>::is) {
     const Model& m = *d.model;
-    const bool param_free = std::none_of(m.rows.begin(), m.rows.end(), [](const ConstraintRow& r) {
-      return r.kind == ConstraintRow::Kind::Distance && r.length.param >= 0;
+    // Explicit parameter dependence of Φ: a parametric length, a hardpoint of the row, or one
+    // of a tree node on the way from its bodies to ground.
+    auto node_parametric = [&m](int n) {
+      if (n < 0) return false;
+      for (int k : m.nodes[static_cast<size_t>(n)].path)
+        if (m.nodes[static_cast<size_t>(k)].parametric) return true;
+      return false;
+    };
+    const bool param_free = std::none_of(m.rows.begin(), m.rows.end(), [&](const ConstraintRow& r) {
+      return (r.kind == ConstraintRow::Kind::Distance && r.length.parametric()) || r.parametric ||
+             node_parametric(r.a) || node_parametric(r.b) || node_parametric(r.c);
     });
     if (d.lu_value && d.phi_z_value && param_free) {
       // Converged values from the double evaluation; derivatives by the implicit function
@@ -483,8 +526,9 @@ void biasAccelerations(Data<S>& d) {
     ud = w.cross(u);
     udd = al.cross(u) + w.cross(ud);
   };
-  auto point_state = [&](int n, const Vec3<double>& P_ref, Vec3<S>& P, Vec3<S>& v, Vec3<S>& a) {
-    P = worldPoint(d, n, P_ref);
+  auto point_state = [&](size_t row, bool second, Vec3<S>& P, Vec3<S>& v, Vec3<S>& a) {
+    const int n = second ? m.rows[row].b : m.rows[row].a;
+    P = rowPoint(d, row, second);
     if (n < 0) {
       v.setZero();
       a.setZero();
@@ -502,8 +546,8 @@ void biasAccelerations(Data<S>& d) {
     Vec3<S> Pa, va, aa, Pb, vb, ab, n, nd, ndd, u, ud, udd, v, vd, vdd;
     switch (cr.kind) {
       case ConstraintRow::Kind::PointAlong:
-        point_state(cr.a, cr.pa, Pa, va, aa);
-        point_state(cr.b, cr.pb, Pb, vb, ab);
+        point_state(i, false, Pa, va, aa);
+        point_state(i, true, Pb, vb, ab);
         vec_state(cr.c, cr.u, n, nd, ndd);
         d.phi_bias(r) = (ab - aa).dot(n) + S(2) * (vb - va).dot(nd) + (Pb - Pa).dot(ndd);
         break;
@@ -513,8 +557,8 @@ void biasAccelerations(Data<S>& d) {
         d.phi_bias(r) = udd.dot(v) + S(2) * ud.dot(vd) + u.dot(vdd);
         break;
       case ConstraintRow::Kind::Distance:
-        point_state(cr.a, cr.pa, Pa, va, aa);
-        point_state(cr.b, cr.pb, Pb, vb, ab);
+        point_state(i, false, Pa, va, aa);
+        point_state(i, true, Pb, vb, ab);
         d.phi_bias(r) = (vb - va).dot(vb - va) + (Pb - Pa).dot(ab - aa);
         break;
     }

@@ -1,5 +1,7 @@
 #include "engine/sensitivity/direct_differentiation.hpp"
 
+#include "engine/sensitivity/ranking.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -462,18 +464,35 @@ const std::vector<double>* SensitivityResult::find(size_t param_pos, const std::
 }
 
 std::vector<int> selectParameters(const Model& m, const std::vector<std::string>& names) {
+  // Each name: "design" (every design parameter), "all", a pattern with '*' ("hp_*", the
+  // coach's hardpoints) or a parameter's name; in that order, each parameter once.
   std::vector<int> out;
-  const bool all = names.size() == 1 && names[0] == "all";
-  if (names.empty() || all || (names.size() == 1 && names[0] == "design")) {
-    for (size_t i = 0; i < m.parameters.size(); ++i)
-      if (all || m.parameters[i].design) out.push_back(static_cast<int>(i));
-    if (out.empty()) throw InputError(m.file, "/parameters", "the model has no design parameters to differentiate with respect to");
-    return out;
-  }
-  for (const std::string& n : names) {
+  auto add = [&out](int p) {
+    if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+  };
+  const std::vector<std::string> tokens = names.empty() ? std::vector<std::string>{"design"} : names;
+  for (const std::string& n : tokens) {
+    if (n == "design" || n == "all") {
+      const size_t before = out.size();
+      for (size_t i = 0; i < m.parameters.size(); ++i)
+        if (n == "all" || m.parameters[i].design) add(static_cast<int>(i));
+      if (out.size() == before && n == "design" && out.empty())
+        throw InputError(m.file, "/parameters", "the model has no design parameters to differentiate with respect to");
+      continue;
+    }
+    if (n.find('*') != std::string::npos) {
+      bool any = false;
+      for (size_t i = 0; i < m.parameters.size(); ++i)
+        if (channelMatches(n, m.parameters[i].name)) {
+          add(static_cast<int>(i));
+          any = true;
+        }
+      if (!any) throw InputError(m.file, "--params", "no parameter matches \"" + n + "\"");
+      continue;
+    }
     const int p = m.findParameter(n);
     if (p < 0) throw InputError(m.file, "--params", "unknown parameter \"" + n + "\"");
-    out.push_back(p);
+    add(p);
   }
   return out;
 }

@@ -47,8 +47,10 @@ struct SensitivityResult {
 //     ImplicitDynamics evaluation. For cross-checks: measured slower than the default.
 enum class SensitivityMethod { ImplicitDynamics, FullAD, Tape };
 
-// Parameter indices from names: empty or "design": the design parameters (those not marked
-// "design": false in the model file); "all": every parameter. InputError on unknown names.
+// Parameter indices from names, each once, in the order given: "design" (or no names): the
+// design parameters (those not marked "design": false in the model file); "all": every
+// parameter; a pattern with '*' ("hp_*": the coach's front hardpoints); or a parameter's name.
+// InputError on unknown names and patterns that match nothing.
 std::vector<int> selectParameters(const Model& m, const std::vector<std::string>& names);
 
 // Simulate and integrate sensitivities of every coordinate (q, qd, qdd) and body position

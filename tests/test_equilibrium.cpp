@@ -296,6 +296,7 @@ TEST(PositionProblem, UnclosableLoopStillFails) {
       break;
     }
   ASSERT_TRUE(changed);
+  resolveConstants(d);  // the workspace keeps the model's lengths resolved, like its masses
   try {
     solvePosition(d, 0.0, SolverOptions{});
     ADD_FAILURE() << "expected a NumericalError";

@@ -2,6 +2,7 @@
 // and what was expected.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -54,6 +55,31 @@ TEST(ModelLoader, BadExpressionsNameTheirPointerAndPosition) {
   d = good;
   d["joints"][0]["point"][1] = true;
   expectError(d, {"/joints/0/point/1", "expected a number, a parameter reference"});
+}
+
+// A point given relative to a body's centre of mass follows the body's position parameters.
+TEST(ModelLoader, PointsRelativeToABodyFollowItsParameters) {
+  json d = pendulum();
+  d["parameters"]["bx"] = json::parse(R"({"value": 1.0, "unit": "m"})");
+  d["bodies"][0]["com"] = json::parse(R"(["$bx", 0, 0])");
+  d["forces"] = json::parse(R"([{"name": "s", "type": "spring_damper", "body_a": "ground", "point_a": [0, 1, 0],
+                                 "body_b": "bob", "point_b": {"body": "bob", "offset": [0.1, "$bx / 10", 0]},
+                                 "stiffness": 10}])");
+  Model m = buildModel(d, "model.json");
+  const ForceElement& e = m.forces[0];
+  EXPECT_TRUE(e.parametric);
+  EXPECT_DOUBLE_EQ(e.pb.x(), 1.1);
+  EXPECT_DOUBLE_EQ(e.pb.y(), 0.1);
+  EXPECT_NEAR(e.free_length.value, std::hypot(1.1, 0.9), 1e-15);  // no free length given: the reference length
+  m.setParameter(m.findParameter("bx"), 2.0);
+  EXPECT_DOUBLE_EQ(m.forces[0].pb.x(), 2.1);
+  EXPECT_DOUBLE_EQ(m.forces[0].pb.y(), 0.2);
+  EXPECT_NEAR(m.forces[0].free_length.value, std::hypot(2.1, 0.8), 1e-15);
+  json bad = d;
+  bad["forces"][0]["point_b"] = json::parse(R"({"body": "ground", "offset": [0, 0, 0]})");
+  expectError(bad, {"/forces/0/point_b/body", "give [x, y, z]"});
+  bad["forces"][0]["point_b"] = json::parse(R"({"body": "bob", "ofset": [0, 0, 0]})");
+  expectError(bad, {"/forces/0/point_b", "ofset"});
 }
 
 TEST(ModelLoader, ValidModelLoads) {

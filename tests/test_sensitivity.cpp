@@ -323,12 +323,20 @@ TEST(ForwardMode, CoachDerivativesMatchAdolcTraceless) {
 }
 
 // The chunks of directions of the default path: the same sensitivities whichever chunk a
-// parameter falls in. Every parameter of the coach (two chunks) in one order and in the reverse
-// order, through the front wheels' first bump.
+// parameter falls in. Every parameter of the coach but the hardpoints (21: two chunks) in one
+// order and in the reverse order, through the front wheels' first bump. (A chunk that holds a
+// differentiated hardpoint evaluates its hardpoints in the scalar type and its position
+// derivatives by a correction instead of the implicit-function shortcut: other rounding, which
+// the error test on the sensitivities turns into other steps (35932 against 36026 over the whole
+// bump run), so the two orders then agree to the integration error only, which is large against
+// the tiny sensitivities of knee_band or v22_r. The hardpoints are checked against differences in
+// test_hardpoints.cpp.)
 TEST(Sensitivity, ForwardChunksGiveTheSameSensitivitiesInAnyOrder) {
   const Maneuver man = coachManeuver("speed-bumps", 0.8, 1e-8);
   const Model m = applyManeuver(loadModel(coachFile()), man);
-  const auto sel = selectParameters(m, {"all"});
+  std::vector<int> sel;
+  for (int p : selectParameters(m, {"all"}))
+    if (m.parameters[static_cast<size_t>(p)].name.rfind("hp_", 0) != 0) sel.push_back(p);
   ASSERT_GT(sel.size(), static_cast<size_t>(kForwardDirections));
   const std::vector<int> rev(sel.rbegin(), sel.rend());
   const SensitivityResult a = simulateWithSensitivities(m, maneuverOptions(man), sel);

@@ -19,6 +19,7 @@
 #include <Eigen/Geometry>
 #include <unsupported/Eigen/AutoDiff>
 #include <cmath>
+#include <type_traits>
 
 #include "engine/core/scalar.hpp"
 
@@ -48,6 +49,24 @@ template <int W>
 double derivative(const ForwardN<W>& x, int j) { return x.derivatives()(j); }
 template <int W>
 void setDerivative(ForwardN<W>& x, int j, double v) { x.derivatives()(j) = v; }
+
+// Whether a scalar may carry derivatives that matter: a forward-mode value with a nonzero
+// direction; a taped value always (the tape must record the dependence); a double never.
+template <class S>
+bool carriesDerivatives(const S& x) {
+  if constexpr (std::is_same_v<S, double>) {
+    (void)x;
+    return false;
+  } else if constexpr (ForwardAD<S>::is) {
+    for (int j = 0; j < ForwardAD<S>::directions(); ++j)
+      if (derivative(x, j) != 0.0) return true;
+    return false;
+  } else {
+    (void)x;
+    return true;
+  }
+}
+
 
 }  // namespace camber
 

@@ -95,7 +95,7 @@ template <class S>
 Vec3<S> springPoint(const Data<S>& d, size_t element, bool b) {
   const ForceElement& e = d.model->forces[element];
   const int n = nodeOf(d, b ? e.body_b : e.body_a);
-  if (e.parametric) return worldPoint(d, n, b ? d.force_pb[element] : d.force_pa[element]);
+  if (d.force_live[element]) return worldPoint(d, n, b ? d.force_pb[element] : d.force_pa[element]);
   return worldPoint(d, n, b ? e.pb : e.pa);
 }
 template <class S>

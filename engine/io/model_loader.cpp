@@ -249,6 +249,7 @@ class Builder {
         par.lower = p.has("lower") ? p["lower"].number() : 0.5 * par.value;
         par.upper = p.has("upper") ? p["upper"].number() : 1.5 * par.value;
         if (par.lower > par.upper) std::swap(par.lower, par.upper);
+        par.bounds_declared = p.has("lower") && p.has("upper");
         par.design = p.has("design") ? p["design"].boolean() : true;
         m_.parameters.push_back(par);
       }
@@ -263,6 +264,28 @@ class Builder {
       }
       m_.parameters[static_cast<size_t>(i)].value = v;
     }
+  }
+
+  // A point of the reference configuration: [x, y, z] in ground axes (numbers, parameters or
+  // expressions), or {"body": NAME, "offset": [dx, dy, dz]}: relative to that body's centre of
+  // mass (ground axes at the reference configuration, the model's frame convention), so that a
+  // point on a body follows the body's own position parameters.
+  Real3 point(const JsonIn& j) const {
+    if (!j.json().is_object()) return j.real3(m_);
+    j.allowKeys({"body", "offset"});
+    const int b = bodyRef(j["body"]);
+    if (b < 0) j["body"].fail("a point relative to ground is a point: give [x, y, z]");
+    const Real3& c = m_.bodies[static_cast<size_t>(b)].com;
+    const Real3 o = j["offset"].real3(m_);
+    Real3 out;
+    for (size_t i = 0; i < 3; ++i) {
+      if (!c[i].parametric() && !o[i].parametric()) {
+        out[i] = Real{c[i].value + o[i].value};
+        continue;
+      }
+      out[i] = Real{c[i].value + o[i].value, -1, exprBinary(Expr::Op::Add, toExpr(c[i]), toExpr(o[i]))};
+    }
+    return out;
   }
 
   int bodyRef(const JsonIn& j) const {
@@ -383,7 +406,7 @@ class Builder {
                          jt.type == JointType::Cylindrical || jt.type == JointType::Universal;
       jt.frame = jointFrame(j, &m_, axial);
       if (j.has("point")) {
-        jt.point_r = j["point"].real3(m_);
+        jt.point_r = point(j["point"]);
         jt.parametric = parametric(jt.point_r);
         jt.point = m_.valueOf(jt.point_r);
       } else if (jt.type == JointType::Free || jt.type == JointType::Rigid || jt.type == JointType::Prismatic) {
@@ -555,8 +578,8 @@ class Builder {
       r.kind = ConstraintRow::Kind::Distance;
       r.a = nodeOf(bodyRef(c["body_a"]));
       r.b = nodeOf(bodyRef(c["body_b"]));
-      r.pa_r = c["point_a"].real3(m_);
-      r.pb_r = c["point_b"].real3(m_);
+      r.pa_r = point(c["point_a"]);
+      r.pb_r = point(c["point_b"]);
       r.parametric = parametric(r.pa_r) || parametric(r.pb_r);
       r.pa = m_.valueOf(r.pa_r);
       r.pb = m_.valueOf(r.pb_r);
@@ -618,8 +641,8 @@ class Builder {
         e.kind = ForceElement::Kind::PointSpringDamper;
         e.body_a = bodyRef(f["body_a"]);
         e.body_b = bodyRef(f["body_b"]);
-        e.pa_r = f["point_a"].real3(m_);
-        e.pb_r = f["point_b"].real3(m_);
+        e.pa_r = point(f["point_a"]);
+        e.pb_r = point(f["point_b"]);
         e.parametric = parametric(e.pa_r) || parametric(e.pb_r);
         e.pa = m_.valueOf(e.pa_r);
         e.pb = m_.valueOf(e.pb_r);

@@ -44,6 +44,7 @@ struct Parameter {
   std::string name, unit, description;
   double value = 0.0;
   double lower = 0.0, upper = 0.0;  // bounds for normalisation and optimisation
+  bool bounds_declared = false;     // lower and upper given in the model file (not the ±50 % default)
   bool design = true;               // a design parameter (chosen by default for sensitivities)
 };
 

@@ -45,6 +45,13 @@ struct Data {
   // constraint rows and spring-dampers, indexed like Model::nodes, rows and forces (entries of
   // non-parametric ones are not used: those take the model's double geometry).
   std::vector<Vec3<S>> node_point, row_pa, row_pb, force_pa, force_pb;
+  // Whether each of them must be used in the scalar type ("live"): it carries derivatives (a
+  // differentiated hardpoint; always when taping) or its value differs from the model's double
+  // geometry. Not live: the double geometry serves, with products by constants only (what a
+  // run that differentiates no hardpoint costs, as before hardpoints existed).
+  std::vector<char> node_live, row_live, force_live;
+  std::vector<S> row_length;   // distance rows' lengths L (resolved once, like the masses)
+  bool geometry_live = false;  // any node or constraint row live, or a live distance length
 
   // Joint coordinates, their rates and accelerations (all n of them).
   double t = 0.0;
@@ -105,7 +112,9 @@ struct Data {
   Vec3<S> val(const Real3& r) const { return Vec3<S>(val(r[0]), val(r[1]), val(r[2])); }
 };
 
-// Copy the model's parameter values into data.params and resolve per-body constants.
+// Copy the model's parameter values into data.params and resolve per-body constants. After
+// changing data.params or the model's values, call resolveConstants(): the workspace keeps masses,
+// inertias, distance lengths and hardpoints resolved in its scalar type.
 template <class S> void resetParameters(Data<S>& d);
 template <class S> void resolveConstants(Data<S>& d);
 

@@ -76,9 +76,10 @@ void resolveConstants(Data<S>& d) {
     d.inertia_local.push_back(J);
   }
   d.gravity = d.val(m.gravity_real);
-  // Hardpoints.
+  // Hardpoints, and whether each is live (see Data::node_live).
+  // (Called for every seeded sensitivity evaluation: only the parametric entries are written.)
   auto resolve = [&d](std::vector<Vec3<S>>& out, size_t n, auto parametric, auto point) {
-    out.assign(n, Vec3<S>::Zero());
+    if (out.size() != n) out.assign(n, Vec3<S>::Zero());
     for (size_t i = 0; i < n; ++i)
       if (parametric(i)) out[i] = d.val(point(i));
   };
@@ -92,6 +93,31 @@ void resolveConstants(Data<S>& d) {
           [&](size_t i) -> const Real3& { return m.forces[i].pa_r; });
   resolve(d.force_pb, m.forces.size(), [&](size_t i) { return m.forces[i].parametric; },
           [&](size_t i) -> const Real3& { return m.forces[i].pb_r; });
+  auto live = [](const Vec3<S>& v, const Eigen::Vector3d& model) {
+    for (int i = 0; i < 3; ++i)
+      if (carriesDerivatives(v(i)) || value(v(i)) != model(i)) return true;
+    return false;
+  };
+  d.node_live.assign(m.nodes.size(), 0);
+  d.row_live.assign(m.rows.size(), 0);
+  d.force_live.assign(m.forces.size(), 0);
+  d.geometry_live = false;
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    d.node_live[i] = m.nodes[i].parametric && live(d.node_point[i], m.nodes[i].point);
+    d.geometry_live = d.geometry_live || d.node_live[i];
+  }
+  if (d.row_length.size() != m.rows.size()) d.row_length.assign(m.rows.size(), S(0));
+  for (size_t i = 0; i < m.rows.size(); ++i) {
+    const ConstraintRow& cr = m.rows[i];
+    d.row_live[i] = cr.parametric && (live(d.row_pa[i], cr.pa) || live(d.row_pb[i], cr.pb));
+    d.geometry_live = d.geometry_live || d.row_live[i];
+    if (cr.kind != ConstraintRow::Kind::Distance) continue;
+    d.row_length[i] = d.val(cr.length);
+    const bool length_live = cr.length.parametric() && carriesDerivatives(d.row_length[i]);
+    d.geometry_live = d.geometry_live || length_live;
+  }
+  for (size_t i = 0; i < m.forces.size(); ++i)
+    d.force_live[i] = m.forces[i].parametric && (live(d.force_pa[i], m.forces[i].pa) || live(d.force_pb[i], m.forces[i].pb));
 }
 
 // The ground position of a constraint row's point a (b: false) or b (true): from the model's
@@ -100,7 +126,7 @@ template <class S>
 Vec3<S> rowPoint(const Data<S>& d, size_t i, bool b) {
   const ConstraintRow& cr = d.model->rows[i];
   const int n = b ? cr.b : cr.a;
-  if (cr.parametric) return worldPoint(d, n, b ? d.row_pb[i] : d.row_pa[i]);
+  if (d.row_live[i]) return worldPoint(d, n, b ? d.row_pb[i] : d.row_pa[i]);
   return worldPoint(d, n, b ? cr.pb : cr.pa);
 }
 
@@ -118,7 +144,7 @@ void positionKinematics(Data<S>& d) {
     const Mat3<S> Rp = root ? Mat3<S>::Identity() : d.R[pk];
     const Vec3<S> pp = root ? Vec3<S>::Zero() : d.p[pk];
     const Vec3<S> u = timesConstant(Rp, nd.axis);  // joint axis in ground
-    if (nd.kind == Node::Kind::Revolute && nd.parametric) {
+    if (nd.kind == Node::Kind::Revolute && d.node_live[k]) {
       // The same about a hardpoint that depends on parameters (the point in the scalar type).
       const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
       const Vec3<S>& r = d.node_point[k];
@@ -200,7 +226,7 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
         const Vec3<S> Pa = rowPoint(d, i, false);
         const Vec3<S> Pb = rowPoint(d, i, true);
         const Vec3<S> dv = Pb - Pa;
-        const S L = d.val(cr.length);
+        const S& L = d.row_length[i];
         d.phi(r) = S(0.5) * (dv.dot(dv) - L * L);
         if (!jacobian) break;
         ja << -dv, -Pa.cross(dv);
@@ -311,7 +337,7 @@ VecX<double> constraintRoundingScales(const Data<S>& d) {
       case ConstraintRow::Kind::Distance: {
         // ½(|d|² - L²), d = P_b - P_a: |d| times the rounding of d, plus that of the squares.
         const Vec3<S> Pa = rowPoint(d, i, false), Pb = rowPoint(d, i, true);
-        const double dl = mag(Vec3<S>(Pb - Pa)), L = value(d.val(cr.length));
+        const double dl = mag(Vec3<S>(Pb - Pa)), L = value(d.row_length[i]);
         s = dl * (mag(Pa) + mag(Pb)) + dl * dl + L * L;
         break;
       }
@@ -369,19 +395,9 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   constexpr bool plain = std::is_same_v<S, double>;
   int corrections_left = -1;  // AD scalars: corrections still to take after convergence
   if constexpr (ForwardAD<S>::is) {
-    const Model& m = *d.model;
-    // Explicit parameter dependence of Φ: a parametric length, a hardpoint of the row, or one
-    // of a tree node on the way from its bodies to ground.
-    auto node_parametric = [&m](int n) {
-      if (n < 0) return false;
-      for (int k : m.nodes[static_cast<size_t>(n)].path)
-        if (m.nodes[static_cast<size_t>(k)].parametric) return true;
-      return false;
-    };
-    const bool param_free = std::none_of(m.rows.begin(), m.rows.end(), [&](const ConstraintRow& r) {
-      return (r.kind == ConstraintRow::Kind::Distance && r.length.parametric()) || r.parametric ||
-             node_parametric(r.a) || node_parametric(r.b) || node_parametric(r.c);
-    });
+    // Explicit parameter dependence of Φ: a distance length or a hardpoint (of a row or of a
+    // tree node) that carries derivatives of the differentiated parameters (Data::geometry_live).
+    const bool param_free = !d.geometry_live;
     if (d.lu_value && d.phi_z_value && param_free) {
       // Converged values from the double evaluation; derivatives by the implicit function
       // theorem with the double Jacobian (Φ has no explicit parameter dependence here).

@@ -38,7 +38,8 @@ struct DesignVariable {
 struct DesignSpec {
   std::vector<std::string> names;
   int from_ranking = 0;                                   // 0: use `names`
-  double default_lower = 0.5, default_upper = 1.5;        // × the initial value
+  double default_lower = 0.5, default_upper = 1.5;        // × the initial value, for parameters
+                                                          // without bounds declared in the model
   std::map<std::string, std::pair<double, double>> bounds;  // explicit bounds by name
 };
 

@@ -651,6 +651,10 @@ std::vector<DesignVariable> designVariables(const Project& p, const Model& base,
     if (auto it = p.design.bounds.find(n); it != p.design.bounds.end()) {
       v.lower = it->second.first;
       v.upper = it->second.second;
+    } else if (q.bounds_declared) {
+      // The model's own window (a hardpoint's ±20 mm: factors of a coordinate mean nothing).
+      v.lower = q.lower;
+      v.upper = q.upper;
     } else {
       const double a = p.design.default_lower * q.value, b = p.design.default_upper * q.value;
       v.lower = std::min(a, b);

@@ -521,6 +521,35 @@ TEST_F(Report, HistoryHasOneEntryPerIteration) {
   for (QAbstractSeries* s : f->series()) EXPECT_EQ(static_cast<QXYSeries*>(s)->count(), 6);
 }
 
+// The ranking chart names what it ranks on: joint coordinates [m or rad], or a channel with its
+// unit (a ranking by vehicle.cg.ay in m/s², as `rank_by` gives).
+TEST_F(Report, RankingChartNamesItsChannelAndUnit) {
+  Json study = {{"kind", "sensitivity"}, {"name", "s"},
+                {"maneuvers", Json::array({{{"maneuver", "step"},
+                                            {"ranking", Json::array({{{"name", "hp_tri_x"}, {"normalised", 0.53},
+                                                                      {"coordinate", "vehicle.cg.ay"}, {"channel_unit", "m/s²"}},
+                                                                     {{"name", "hp_tro_x"}, {"normalised", 0.46},
+                                                                      {"coordinate", "vehicle.cg.ay"}, {"channel_unit", "m/s²"}}})}}})}};
+  auto title = [](QChart* c) {
+    std::unique_ptr<QChart> owned(c);
+    for (QAbstractAxis* a : owned->axes(Qt::Horizontal)) return a->titleText().toStdString();
+    return std::string();
+  };
+  const std::string channel = title(charts::sensitivityRankingChart(study, 0));
+  EXPECT_NE(channel.find("∂y/∂x| of vehicle.cg.ay"), std::string::npos) << channel;
+  EXPECT_NE(channel.find("[m/s²]"), std::string::npos) << channel;
+  study["maneuvers"][0]["ranking"][1]["coordinate"] = "tire.fl.fz";
+  study["maneuvers"][0]["ranking"][1]["channel_unit"] = "N";
+  const std::string two = title(charts::sensitivityRankingChart(study, 0));
+  EXPECT_NE(two.find("[m/s² or N]"), std::string::npos) << two;
+  for (Json& e : study["maneuvers"][0]["ranking"]) {
+    e["coordinate"] = "q.chassis.y";
+    e.erase("channel_unit");  // as older results have
+  }
+  const std::string coordinates = title(charts::sensitivityRankingChart(study, 0));
+  EXPECT_NE(coordinates.find("∂q/∂x| over the run  [m or rad]"), std::string::npos) << coordinates;
+}
+
 TEST_F(Report, BuildersReturnNullWithoutData) {
   Json results = fullResults();
   const Json sweep = results["studies"][1];

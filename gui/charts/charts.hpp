@@ -44,6 +44,13 @@ QChart* timeHistoryChart(const Json& results, const std::string& maneuver, const
 // bars of the normalised sensitivity of the top `top` parameters, largest on top; a log axis when
 // the values span more than two decades.
 QChart* sensitivityRankingChart(const Json& sensitivity, size_t m, size_t top = 10);
+// What a ranking ranks on, for labels: symbol "q" and unit "m or rad" for joint coordinates (or
+// entries without a channel unit, as older results have), else "y", the channel when all entries
+// share one ("vehicle.cg.ay"), and the channels' units ("m/s²").
+struct RankedQuantity {
+  std::string symbol, channel, unit;
+};
+RankedQuantity rankedQuantity(const Json& ranking);
 // Normalised sensitivity time histories of maneuver `m` for one channel, one line per parameter.
 QChart* sensitivityHistoryChart(const Json& sensitivity, size_t m, const std::string& channel);
 

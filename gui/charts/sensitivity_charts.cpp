@@ -28,6 +28,28 @@ const Json* maneuverOf(const Json& sensitivity, size_t m) {
 
 }  // namespace
 
+RankedQuantity rankedQuantity(const Json& ranking) {
+  RankedQuantity q;
+  std::vector<std::string> units, channels;
+  bool coordinates = true;
+  for (size_t i = 0; ranking.is_array() && i < ranking.size(); ++i) {
+    const Json& e = ranking[i];
+    const std::string c = text(e, "coordinate", "");
+    const std::string u = text(e, "channel_unit", "m or rad");
+    if (!(c.rfind("q.", 0) == 0 || text(e, "channel_unit", "").empty())) coordinates = false;
+    if (std::find(units.begin(), units.end(), u) == units.end()) units.push_back(u);
+    if (std::find(channels.begin(), channels.end(), c) == channels.end()) channels.push_back(c);
+  }
+  if (coordinates) return {"q", "", "m or rad"};
+  q.symbol.push_back('y');  // not = "y": GCC 12 -Wrestrict false positive
+  if (channels.size() == 1) q.channel = channels.front();
+  for (const std::string& u : units) {
+    if (!q.unit.empty()) q.unit += " or ";
+    q.unit += u;
+  }
+  return q;
+}
+
 QChart* sensitivityRankingChart(const Json& sensitivity, size_t m, size_t top) {
   const Json* man = maneuverOf(sensitivity, m);
   const Json* ranking = man ? arrayMember(*man, "ranking") : nullptr;
@@ -62,7 +84,11 @@ QChart* sensitivityRankingChart(const Json& sensitivity, size_t m, size_t top) {
              "Sensitivity ranking: " + maneuver + " (top " + std::to_string(shown) + " of " +
                  std::to_string(ranking->size()) + ")");
   chart->legend()->hide();
-  auto* set = new QBarSet("max |∂q/∂x|");
+  const RankedQuantity rq = rankedQuantity(*ranking);
+  std::string bar = "max |∂";
+  bar += rq.symbol;
+  bar += "/∂x|";
+  auto* set = new QBarSet(qs(bar));
   set->setColor(QColor::fromRgba(palette::bar));
   set->setBorderColor(QColor::fromRgba(palette::bar));
   QStringList categories;
@@ -85,7 +111,17 @@ QChart* sensitivityRankingChart(const Json& sensitivity, size_t m, size_t top) {
   styleAxis(cat, "");
   chart->addAxis(cat, Qt::AlignLeft);
   series->attachAxis(cat);
-  const std::string title = "largest normalised sensitivity max |∂q/∂x| over the run  [m or rad]";
+  // Appended piece by piece (GCC 12 reports a false -Wrestrict on "literal" + std::string).
+  std::string title = "largest normalised sensitivity max |∂";
+  title += rq.symbol;
+  title += "/∂x|";
+  if (!rq.channel.empty()) {
+    title += " of ";
+    title += rq.channel;
+  }
+  title += " over the run  [";
+  title += rq.unit;
+  title += "]";
   if (log) {
     auto* axis = new QLogValueAxis;
     styleAxis(axis, title + ", log scale");

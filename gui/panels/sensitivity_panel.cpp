@@ -355,6 +355,13 @@ QChartView* SensitivityPanel::historyView() const { return s_->history; }
 void SensitivityPanel::fillTable() {
   s_->filling = true;
   s_->model->removeRows(0, s_->model->rowCount());
+  // The value columns' headers name what this ranking ranks on (a channel and its unit, or
+  // joint coordinates).
+  const ch::RankedQuantity rq = s_->rankingJson() ? ch::rankedQuantity(*s_->rankingJson()) : ch::RankedQuantity{"q", "", "m or rad"};
+  const QString y = qstr(rq.symbol), u = unitText(rq.unit);
+  s_->model->setHeaderData(Normalised, Qt::Horizontal, tr("max |∂%1/∂x|\n[%2]").arg(y, u));
+  s_->model->setHeaderData(Raw, Qt::Horizontal, tr("raw ∂%1/∂b\n[(%2)/unit]").arg(y, u));
+  s_->model->setHeaderData(Coordinate, Qt::Horizontal, rq.symbol == "q" ? tr("coordinate") : tr("channel"));
   if (const Json* ranking = s_->rankingJson())
     for (size_t i = 0; i < ranking->size(); ++i) {
       const Json& e = (*ranking)[i];

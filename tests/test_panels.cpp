@@ -530,6 +530,23 @@ TEST(SensitivityPanel, TableSortsAndParameterAtFollowsTheOrder) {
   EXPECT_TRUE(table->model()->headerData(6, Qt::Horizontal).toString().contains("[s]"));
 }
 
+// A ranking by a channel (rank_by): the value columns name its symbol and unit, the location
+// column the channel.
+TEST(SensitivityPanel, HeadersFollowTheRankedChannel) {
+  Json doc = sensitivity();
+  for (Json& e : doc["studies"][0]["maneuvers"][0]["ranking"]) {
+    e["coordinate"] = "vehicle.cg.ay";
+    e["channel_unit"] = "m/s²";
+  }
+  panels::SensitivityPanel panel;
+  panel.setResults(doc);
+  QTableView* table = tableOf(panel);
+  ASSERT_NE(table, nullptr);
+  const QString normalised = table->model()->headerData(3, Qt::Horizontal).toString();
+  EXPECT_TRUE(normalised.contains("∂y/∂x") && normalised.contains("[m/s²]")) << normalised.toStdString();
+  EXPECT_EQ(table->model()->headerData(5, Qt::Horizontal).toString(), "channel");
+}
+
 TEST(SensitivityPanel, SelectionShowsTheParametersHistories) {
   panels::SensitivityPanel panel;
   panel.setResults(sensitivity());

@@ -75,6 +75,12 @@ TEST(Expression, ErrorsNameThePositionAndWhatWasExpected) {
   expectParseError("$", 2, "expected a parameter name");
   expectParseError("1 + * 2", 5, "expected a number");
   expectParseError(std::string(300, '(') + "1" + std::string(300, ')'), 101, "nested too deeply");
+  std::string chain = "$a";
+  for (int i = 0; i < 1200; ++i) chain += " + $a";  // 1200 additions: a tree 1200 deep
+  expectParseError(chain, 5 * 1001, "too long (more than 1000 operations)");  // just after the 1001st "+"
+  chain = "$a";
+  for (int i = 0; i < 999; ++i) chain += " + $a";
+  EXPECT_NEAR(eval(chain), 1000 * 0.3, 1e-10);
 }
 
 TEST(Expression, PrintsTextThatParsesBackToTheSameValue) {

@@ -83,6 +83,11 @@ class Parser {
   const std::function<int(const std::string&)>& lookup_;
   size_t i_ = 0;
   int depth_ = 0;
+  int ops_ = 0;  // operations so far: a long chain (a + a + ...) is a deep tree without nesting
+
+  void op() {
+    if (++ops_ > 1000) fail("the expression is too long (more than 1000 operations)");
+  }
 
   [[noreturn]] void fail(const std::string& what) const {
     throw ExpressionError(i_ + 1, "at character " + std::to_string(i_ + 1) + ": " + what);
@@ -107,8 +112,8 @@ class Parser {
     if (++depth_ > 200) fail("the expression is nested too deeply");
     ExprPtr e = term();
     for (;;) {
-      if (eat('+')) e = exprBinary(Expr::Op::Add, e, term());
-      else if (eat('-')) e = exprBinary(Expr::Op::Sub, e, term());
+      if (eat('+')) op(), e = exprBinary(Expr::Op::Add, e, term());
+      else if (eat('-')) op(), e = exprBinary(Expr::Op::Sub, e, term());
       else break;
     }
     --depth_;
@@ -117,8 +122,8 @@ class Parser {
   ExprPtr term() {
     ExprPtr e = unary();
     for (;;) {
-      if (eat('*')) e = exprBinary(Expr::Op::Mul, e, unary());
-      else if (eat('/')) e = exprBinary(Expr::Op::Div, e, unary());
+      if (eat('*')) op(), e = exprBinary(Expr::Op::Mul, e, unary());
+      else if (eat('/')) op(), e = exprBinary(Expr::Op::Div, e, unary());
       else break;
     }
     return e;
@@ -126,7 +131,7 @@ class Parser {
   ExprPtr unary() {
     if (++depth_ > 200) fail("the expression is nested too deeply");
     ExprPtr e;
-    if (eat('-')) e = exprUnary(Expr::Op::Neg, unary());
+    if (eat('-')) op(), e = exprUnary(Expr::Op::Neg, unary());
     else if (eat('+')) e = unary();
     else e = power();
     --depth_;
@@ -135,6 +140,7 @@ class Parser {
   ExprPtr power() {
     ExprPtr base = atom();
     if (!eat('^')) return base;
+    op();
     skip();
     const size_t at = i_;
     ExprPtr ex = unary();
@@ -187,6 +193,7 @@ class Parser {
       if (name == "pi") return exprConst(3.14159265358979323846);
       for (const Function& f : kFunctions) {
         if (name != f.name) continue;
+        op();
         if (!eat('(')) fail("expected \"(\" after the function " + name + ", found " + found());
         ExprPtr a = expr();
         if (f.args == 2) {

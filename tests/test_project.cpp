@@ -25,8 +25,11 @@ nlohmann::json minimal() {
           {"studies", {{{"kind", "sweep"}, {"points", 4}}}}};
 }
 
-std::string write(const nlohmann::json& j, const std::string& name = "p.json") {
-  const std::string path = ::testing::TempDir() + "/" + name;
+// A file of the running test's own (ctest runs tests in parallel processes that share TempDir:
+// two tests writing one p.json read each other's half-written file).
+std::string write(const nlohmann::json& j, const std::string& name = "") {
+  const std::string own = std::string("camber-project-") + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".json";
+  const std::string path = ::testing::TempDir() + "/" + (name.empty() ? own : name);
   std::ofstream(path) << j.dump(1);
   return path;
 }

@@ -288,6 +288,13 @@ class Builder {
     return out;
   }
 
+  // A point read with point(), its value at the parameters' values and whether it is a hardpoint.
+  void readPoint(const JsonIn& j, Real3& r, Eigen::Vector3d& v, bool& is_parametric) const {
+    r = point(j);
+    v = m_.valueOf(r);
+    is_parametric = is_parametric || parametric(r);
+  }
+
   int bodyRef(const JsonIn& j) const {
     const std::string n = j.string();
     const int b = m_.findBody(n);
@@ -406,9 +413,7 @@ class Builder {
                          jt.type == JointType::Cylindrical || jt.type == JointType::Universal;
       jt.frame = jointFrame(j, &m_, axial);
       if (j.has("point")) {
-        jt.point_r = point(j["point"]);
-        jt.parametric = parametric(jt.point_r);
-        jt.point = m_.valueOf(jt.point_r);
+        readPoint(j["point"], jt.point_r, jt.point, jt.parametric);
       } else if (jt.type == JointType::Free || jt.type == JointType::Rigid || jt.type == JointType::Prismatic) {
         const auto& c = m_.bodies[static_cast<size_t>(jt.child)].com;
         jt.point = {c[0].value, c[1].value, c[2].value};
@@ -578,11 +583,8 @@ class Builder {
       r.kind = ConstraintRow::Kind::Distance;
       r.a = nodeOf(bodyRef(c["body_a"]));
       r.b = nodeOf(bodyRef(c["body_b"]));
-      r.pa_r = point(c["point_a"]);
-      r.pb_r = point(c["point_b"]);
-      r.parametric = parametric(r.pa_r) || parametric(r.pb_r);
-      r.pa = m_.valueOf(r.pa_r);
-      r.pb = m_.valueOf(r.pb_r);
+      readPoint(c["point_a"], r.pa_r, r.pa, r.parametric);
+      readPoint(c["point_b"], r.pb_r, r.pb, r.parametric);
       // Without a length: the distance at the reference configuration (for hardpoints, as an
       // expression of them, so the reference configuration stays assembled).
       r.length = c.has("length") ? c["length"].real(m_) : distanceReal(r.pa_r, r.pb_r);
@@ -641,11 +643,8 @@ class Builder {
         e.kind = ForceElement::Kind::PointSpringDamper;
         e.body_a = bodyRef(f["body_a"]);
         e.body_b = bodyRef(f["body_b"]);
-        e.pa_r = point(f["point_a"]);
-        e.pb_r = point(f["point_b"]);
-        e.parametric = parametric(e.pa_r) || parametric(e.pb_r);
-        e.pa = m_.valueOf(e.pa_r);
-        e.pb = m_.valueOf(e.pb_r);
+        readPoint(f["point_a"], e.pa_r, e.pa, e.parametric);
+        readPoint(f["point_b"], e.pb_r, e.pb, e.parametric);
         if ((e.pa - e.pb).norm() < 1e-9) f.fail("spring-damper end points coincide at the reference configuration");
         e.stiffness = f.has("stiffness") ? f["stiffness"].real(m_) : Real{};
         if (e.stiffness.value < 0) f["stiffness"].fail("stiffness must not be negative [N/m]");

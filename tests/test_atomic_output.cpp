@@ -1,9 +1,14 @@
 // Safe output (engine/io/atomic_file): a result file or folder is complete or unchanged, also
 // when the writer fails or the process is stopped by a signal; temporary names cannot be planted;
-// names that become file names are checked. And the JSON reader refuses duplicate keys.
+// names that become file names are checked. And the JSON reader refuses duplicate keys; CSV
+// numbers are printf's %.*g exactly (a fast path beside std::to_chars).
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <random>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +20,7 @@
 #include "engine/core/errors.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/json_reader.hpp"
+#include "engine/io/results.hpp"
 
 namespace camber {
 namespace {
@@ -192,6 +198,68 @@ TEST(JsonReader, RefusesDuplicateKeysNamingTheirPointer) {
   // The same keys in different objects are fine.
   std::ofstream(d / "ok.json") << R"({"a": {"k": 1}, "b": {"k": 2}, "c": [{"k": 1}, {"k": 2}]})";
   EXPECT_EQ(JsonIn::parseFile((d / "ok.json").string())["c"][1]["k"], 2);
+}
+
+// appendCsvNumber takes a fast path (one exact scaling by a power of ten) where it can decide the
+// rounding, std::to_chars elsewhere: both must print exactly what to_chars prints with that
+// precision, over random bit patterns of every magnitude, decimal near-ties (x.5 at the last
+// digit, which a scaled value cannot always decide), powers of ten and their neighbours.
+TEST(CsvNumbers, FastPathPrintsExactlyWhatToCharsPrints) {
+  auto reference = [](double v, int digits) {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+    return std::string(buf, r.ptr);
+  };
+  long checked = 0, differ = 0;
+  std::string first_bad;
+  auto check = [&](double v, int digits) {
+    std::string row;
+    appendCsvNumber(row, v, digits);
+    const std::string want = reference(v, digits);
+    ++checked;
+    if (row != want && differ++ == 0)
+      first_bad = std::to_string(digits) + " digits: " + row + " instead of " + want;
+  };
+  std::mt19937_64 rng(20261220);
+  std::uniform_real_distribution<double> unit(1.0, 10.0);
+  std::uniform_int_distribution<int> expo(-40, 40);
+  for (int digits : {1, 3, 6, 10, 12, 15}) {
+    for (int i = 0; i < 200000; ++i) {
+      const double v = unit(rng) * std::pow(10.0, expo(rng));
+      check(v, digits);
+      check(-v, digits);
+    }
+    // Arbitrary bit patterns (every binade, subnormals, infinities and NaN excluded by isfinite).
+    for (int i = 0; i < 100000; ++i) {
+      const std::uint64_t bits = rng();
+      double v;
+      std::memcpy(&v, &bits, sizeof v);
+      if (std::isfinite(v)) check(v, digits);
+    }
+    // Near-ties: n + 1/2 at the last printed digit, and the doubles next to them.
+    std::uniform_int_distribution<long long> mant(1, 999999999999LL);
+    for (int i = 0; i < 100000; ++i) {
+      long long n = mant(rng);
+      long long top = 1;
+      for (int k = 0; k < digits && k < 12; ++k) top *= 10;
+      n %= top;
+      const double x = (static_cast<double>(n) + 0.5) * std::pow(10.0, expo(rng) / 4);
+      for (double y : {x, std::nextafter(x, 0.0), std::nextafter(x, 1e300)}) check(y, digits);
+    }
+    for (int k = -30; k <= 30; ++k) {
+      const double p = std::pow(10.0, k);
+      for (double y : {p, std::nextafter(p, 0.0), std::nextafter(p, 1e300), 9.5 * p, 9.999999999995 * p,
+                       0.15 * p, 2.5 * p, 1.0 / 3.0 * p})
+        check(y, digits);
+    }
+    for (double y : {0.0, -0.0, 1.0, -1.0, 0.5, 0.0001, 0.00001, 123456789012.0, 1234567890123.0,
+                     std::numeric_limits<double>::min(), std::numeric_limits<double>::denorm_min(),
+                     std::numeric_limits<double>::max(), std::numeric_limits<double>::infinity(),
+                     -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+      check(y, digits);
+  }
+  EXPECT_EQ(differ, 0) << "of " << checked << "; first: " << first_bad;
+  EXPECT_GT(checked, 3000000);
 }
 
 }  // namespace

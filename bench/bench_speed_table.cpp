@@ -1,6 +1,7 @@
 // Issue 11's speed table in one run: for each coach maneuver, the plain run (in-process and the
 // whole `camber simulate` process, as multiples of real time), the cost of one right-hand side
-// and of one difference-quotient Jacobian (what CVODES builds for the plain run), the direct
+// and of the Jacobian the plain run builds (MultibodyOde::jacobian, structured difference
+// quotients) beside one plain difference-quotient Jacobian (a full RHS per state), the direct
 // sensitivities for 2 and 19 parameters and forward finite differences of 19 parameters, as
 // multiples of the plain run. Every time is CPU time, the best of `--repeat` runs (wall times
 // scatter by 30 % on these shared machines; the ratios are taken within one run of this program).
@@ -59,7 +60,7 @@ struct Row {
   std::string maneuver;
   double t_sim = 0;
   long steps = 0, dd_steps = 0;
-  double plain = 0, process = -1, rhs_us = 0, jac_us = 0, dd2 = 0, dd19 = 0, fd20 = 0;
+  double plain = 0, process = -1, rhs_us = 0, dq_us = 0, jac_us = 0, dd2 = 0, dd19 = 0, fd20 = 0;
   int states = 0;
 };
 
@@ -96,7 +97,7 @@ Row measure(const std::string& root, const std::string& stem, int repeat, bool p
       for (int i = 0; i < n_rhs; ++i) ode.rhs(t, y.data(), ydot.data());
     });
     const int n_jac = 50;
-    r.jac_us = 1e6 / n_jac * best(repeat, [&] {
+    r.dq_us = 1e6 / n_jac * best(repeat, [&] {
       for (int i = 0; i < n_jac; ++i)
         for (size_t j = 0; j < y.size(); ++j) {
           const double yj = y[j];
@@ -104,6 +105,18 @@ Row measure(const std::string& root, const std::string& stem, int repeat, bool p
           ode.rhs(t, y.data(), ydot.data());
           y[j] = yj;
         }
+    });
+    // The structured Jacobian the plain run uses (MultibodyOde::jacobian), with the error
+    // weights of the run's tolerances.
+    std::vector<double> ewt(y.size()), jac(y.size() * y.size());
+    for (size_t i = 0; i < y.size(); ++i) ewt[i] = 1.0 / (opt.integrator.rtol * std::abs(y[i]) + opt.integrator.atol);
+    ode.rhs(t, y.data(), ydot.data());
+    camber::OdeSystem::JacobianContext ctx;
+    ctx.fy = ydot.data();
+    ctx.ewt = ewt.data();
+    ctx.h = 1e-3;
+    r.jac_us = 1e6 / n_jac * best(repeat, [&] {
+      for (int i = 0; i < n_jac; ++i) ode.jacobian(t, y.data(), jac.data(), ctx);
     });
   }
 
@@ -160,15 +173,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("CPU time, best of %d (forward differences: one run)\n\n", repeat);
-  std::printf("| maneuver | plain run [s] (× real time, steps) | `camber simulate` process [s] (× real time) | RHS [µs] | DQ Jacobian [µs] (states, in RHS) "
+  std::printf("| maneuver | plain run [s] (× real time, steps) | `camber simulate` process [s] (× real time) | RHS [µs] | Jacobian [µs] (in RHS; states) | plain DQ Jacobian [µs] (in RHS) "
               "| DDM 2 params (× plain) | DDM 19 params (× plain, steps) | adjoint (× plain) | forward differences 19 params (× plain) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows) {
     char proc[64] = "not measured";
     if (r.process > 0) std::snprintf(proc, sizeof proc, "%.3f (%.0f×)", r.process, r.t_sim / r.process);
-    std::printf("| %s (%.0f s) | %.3f (%.0f×, %ld) | %s | %.1f | %.0f (%d, %.1f) | %.2f | %.1f (%ld) | not implemented | %.1f |\n",
-                r.maneuver.c_str(), r.t_sim, r.plain, r.t_sim / r.plain, r.steps, proc, r.rhs_us, r.jac_us, r.states,
-                r.jac_us / r.rhs_us, r.dd2, r.dd19, r.dd_steps, r.fd20);
+    std::printf("| %s (%.0f s) | %.3f (%.0f×, %ld) | %s | %.1f | %.0f (%.1f; %d) | %.0f (%.1f) | %.2f | %.1f (%ld) | not implemented | %.1f |\n",
+                r.maneuver.c_str(), r.t_sim, r.plain, r.t_sim / r.plain, r.steps, proc, r.rhs_us, r.jac_us, r.jac_us / r.rhs_us,
+                r.states, r.dq_us, r.dq_us / r.rhs_us, r.dd2, r.dd19, r.dd_steps, r.fd20);
   }
   return 0;
 }

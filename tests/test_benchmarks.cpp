@@ -156,7 +156,16 @@ void sweepFourBar(const std::string& stem, int N, double T, const std::vector<do
         const auto& E = channel(r, "energy.total");
         EXPECT_LT(err, 2e5 * tol) << stem << " rtol = atol = " << tol << ", max step " << max_step;
         EXPECT_LT(maxDeviation(E), 1e4 * tol * std::abs(E.front())) << stem << " rtol = atol = " << tol;
-        EXPECT_GE(r.singular_passes, 10) << "the horizontal positions are passed on the augmented Lagrangian path";
+        // Every pass of the rods through the horizontal (θ = π/2 + kπ: θ is the crank's angle from
+        // the vertical, gravity torque A sin θ) is a singular position, each passed on the
+        // augmented Lagrangian path: at least one singular pass per crossing.
+        const auto& th = channel(r, "q.pin0.angle");
+        long crossings = 0;
+        for (size_t k = 1; k < th.size(); ++k)
+          crossings += std::floor((th[k] - M_PI / 2) / M_PI) != std::floor((th[k - 1] - M_PI / 2) / M_PI);
+        EXPECT_GE(crossings, 2 * static_cast<long>(T / 2.5)) << stem;  // it turns: several half-turns in T
+        EXPECT_GE(r.singular_passes, crossings) << "the horizontal positions are passed on the augmented Lagrangian path ("
+                                                << stem << " rtol = atol = " << tol << ", max step " << max_step << ")";
         EXPECT_LT(r.max_position_residual, 1e-9);
         // Error control below 1e-8: the error at a tighter tolerance stays within 30 × the
         // largest error of the looser ones at or below 1e-8. (Not of the previous one alone: the

@@ -352,7 +352,9 @@ MatX<double> permutedBlocks(const std::vector<int>& sizes, unsigned seed) {
 // right-hand sides, transposed) to rounding, the condition estimate against the exact 1-norm
 // condition, over several block patterns; a matrix without blocks and a singular pattern stay whole.
 TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
-  const std::vector<std::vector<int>> patterns = {{5, 6, 5, 5}, {1, 1, 3}, {2, 7}, {4, 4, 4, 4, 4}, {9}};
+  // (Solves are our substitution on Eigen's factors in double: against Eigen's own solve, also past the
+  // 64 unknowns of its stack buffer.)
+  const std::vector<std::vector<int>> patterns = {{5, 6, 5, 5}, {1, 1, 3}, {2, 7}, {4, 4, 4, 4, 4}, {9}, {70, 3}, {80}};
   for (size_t c = 0; c < patterns.size(); ++c) {
     const MatX<double> a = permutedBlocks(patterns[c], 11u + static_cast<unsigned>(c));
     const Eigen::Index n = a.rows();

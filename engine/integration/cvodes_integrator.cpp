@@ -94,9 +94,16 @@ struct CvodesIntegrator::Impl {
       self.sys->sensitivityRhs(Ns, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot), s.data(), sd.data());
     });
   }
-  static int jac(sunrealtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) {
+  static int jac(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user, N_Vector tmp1, N_Vector, N_Vector) {
     // Column-major, n × n.
-    return guarded(user, [&](Impl& self) { self.sys->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J)); });
+    return guarded(user, [&](Impl& self) {
+      OdeSystem::JacobianContext ctx;
+      ctx.fy = N_VGetArrayPointer(fy);
+      if (CVodeGetErrWeights(self.mem, tmp1) == CV_SUCCESS) ctx.ewt = N_VGetArrayPointer(tmp1);
+      double h = 0;
+      if (CVodeGetCurrentStep(self.mem, &h) == CV_SUCCESS) ctx.h = h;
+      self.sys->jacobian(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J), ctx);
+    });
   }
   static void errHandler(int, const char*, const char* function, char* msg, void* user) {
     auto* self = static_cast<Impl*>(user);

@@ -21,14 +21,22 @@ class OdeSystem {
     (void)ns; (void)t; (void)y; (void)ydot; (void)s; (void)sdot;
   }
   // The Jacobian ∂f/∂y for the Newton matrix, column-major n × n into `jac`. Systems that do not
-  // provide it get CVODES' difference quotients.
+  // provide it get CVODES' difference quotients. `ctx` holds what those use (f(t, y), the error
+  // weights, the step size) for a system that builds its own difference quotients.
   // Error weights: CVODES weighs component i's local error by 1 / (rtol · min(|y_i|, cap_i) + atol).
   // A cap bounds the magnitude a relative tolerance applies to where |y_i| says nothing about the
   // accuracy wanted (a joint angle after many turns). Empty: no caps (|y_i| throughout).
   // Read at init and at every reinit.
   virtual void errorScaleCaps(std::vector<double>& caps) const { caps.clear(); }
   virtual bool providesJacobian() const { return false; }
-  virtual void jacobian(double t, const double* y, double* jac) { (void)t; (void)y; (void)jac; }
+  struct JacobianContext {
+    const double* fy = nullptr;   // f(t, y)
+    const double* ewt = nullptr;  // the error weights 1 / (rtol |y_i| + atol) (capped)
+    double h = 0.0;               // the step size being attempted [s]
+  };
+  virtual void jacobian(double t, const double* y, double* jac, const JacobianContext& ctx) {
+    (void)t; (void)y; (void)jac; (void)ctx;
+  }
 };
 
 struct IntegratorOptions {

@@ -75,6 +75,7 @@ void MultibodyOde::kinematics(double t, const double* y) {
 
 void MultibodyOde::evaluate(double t, const double* y) {
   kinematics(t, y);
+  last_y_.assign(y, y + size());
   biasAccelerations(d_);
   computeForces(d_);
   solveDynamics(d_);
@@ -82,14 +83,77 @@ void MultibodyOde::evaluate(double t, const double* y) {
   ++evals_;
 }
 
-void MultibodyOde::rhs(double t, const double* y, double* ydot) {
-  evaluate(t, y);
+void MultibodyOde::output(const double* y, double* ydot) const {
   const size_t ni = d_.part.indep.size();
   for (size_t i = 0; i < ni; ++i) {
     ydot[i] = y[ni + i];
     ydot[ni + i] = d_.zdd_i(static_cast<Eigen::Index>(i));
   }
   for (Eigen::Index c = 0; c < d_.xc.size(); ++c) ydot[2 * ni + static_cast<size_t>(c)] = d_.xc_dot(c);
+}
+
+void MultibodyOde::rhs(double t, const double* y, double* ydot) {
+  evaluate(t, y);
+  output(y, ydot);
+}
+
+void MultibodyOde::velocityRhs(double t, const double* y, double* ydot) {
+  (void)t;
+  const auto& ind = d_.part.indep;
+  for (size_t i = 0; i < ind.size(); ++i) d_.zd(ind[i]) = y[ind.size() + i];
+  solveVelocity(d_);
+  biasAccelerations(d_);
+  computeForces(d_);
+  forceStage(d_);
+  ++velocity_evals_;
+  output(y, ydot);
+}
+
+void MultibodyOde::jacobian(double t, const double* y, double* jac, const JacobianContext& ctx) {
+  const int n = size();
+  const int ni = static_cast<int>(d_.part.indep.size());
+  const size_t nn = static_cast<size_t>(n);
+  std::fill(jac, jac + nn * nn, 0.0);
+  // Increments as cvLsDenseDQJac: max(√u |y_j|, minInc / w_j), minInc = 1000 |h| u n ‖f‖_wrms.
+  const double u = std::numeric_limits<double>::epsilon(), srur = std::sqrt(u);
+  double fnorm = 0;
+  if (ctx.fy && ctx.ewt) {
+    for (size_t i = 0; i < nn; ++i) fnorm += (ctx.fy[i] * ctx.ewt[i]) * (ctx.fy[i] * ctx.ewt[i]);
+    fnorm = std::sqrt(fnorm / static_cast<double>(n));
+  }
+  const double min_inc = fnorm != 0 ? 1000.0 * std::abs(ctx.h) * u * static_cast<double>(n) * fnorm : 1.0;
+  auto increment = [&](size_t j) {
+    const double w = ctx.ewt ? ctx.ewt[j] : 1.0;
+    return std::max(srur * std::abs(y[j]), min_inc / w);
+  };
+  jac_y_.assign(y, y + n);
+  jac_f0_.resize(nn);
+  jac_f_.resize(nn);
+  // The unperturbed state: positions, Φ_z, Rᵀ, M̂ and its factor for the velocity columns
+  // (CVODES has just evaluated f there, for the predicted state: then `d` holds it already).
+  const bool evaluated = dynamics_last_ && evaluatedAt(t) && last_y_.size() == nn && std::equal(y, y + n, last_y_.begin());
+  if (evaluated) output(y, jac_f0_.data());
+  else rhs(t, y, jac_f0_.data());
+  auto column = [&](size_t j, double inc) {
+    for (size_t i = static_cast<size_t>(ni); i < nn; ++i) jac[j * nn + i] = (jac_f_[i] - jac_f0_[i]) / inc;
+  };
+  for (int i = 0; i < ni; ++i) jac[static_cast<size_t>(ni + i) * nn + static_cast<size_t>(i)] = 1.0;  // ∂ż_i/∂ż_i
+  for (int c = 0; c < ni; ++c) {
+    const size_t j = static_cast<size_t>(ni + c);
+    const double inc = increment(j);
+    jac_y_[j] = y[j] + inc;
+    velocityRhs(t, jac_y_.data(), jac_f_.data());
+    jac_y_[j] = y[j];
+    column(j, (y[j] + inc) - y[j]);
+  }
+  for (size_t j = 0; j < nn; ++j) {
+    if (j >= static_cast<size_t>(ni) && j < static_cast<size_t>(2 * ni)) continue;
+    const double inc = increment(j);
+    jac_y_[j] = y[j] + inc;
+    rhs(t, jac_y_.data(), jac_f_.data());
+    jac_y_[j] = y[j];
+    column(j, (y[j] + inc) - y[j]);
+  }
 }
 
 bool MultibodyOde::evaluatedAt(double t) const {
@@ -269,6 +333,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
   std::unique_ptr<MultibodyOde> ode_ptr =
       hooks ? hooks->makeOde(d, opt.solver) : std::make_unique<MultibodyOde>(d, opt.solver);
   MultibodyOde& ode = *ode_ptr;
+  ode.setStructuredJacobian(opt.structured_jacobian);
   ChannelRecorder rec(m);
   // Initial output (positions and velocities consistent after assembly).
   ode.evaluate(opt.t_start, [&] { std::vector<double> y; ode.stateVector(y); return y; }().data());
@@ -474,6 +539,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
   res.stats.last_step = cv->stats().last_step;
   res.stats.exact_jacobian = cv->stats().exact_jacobian;
   res.rhs_evaluations = ode.evaluations() + (al ? al->evaluations() : 0) + al_evaluations;
+  res.velocity_evaluations = ode.velocityEvaluations();
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }

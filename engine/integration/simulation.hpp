@@ -40,6 +40,17 @@ class MultibodyOde : public OdeSystem {
   // Revolute coordinates weigh their error relative to at most 1 rad (angleErrorCaps).
   void errorScaleCaps(std::vector<double>& caps) const override;
   long evaluations() const { return evals_; }
+  // Evaluations of the velocity columns of the Jacobian (velocity, forces and forceStage only).
+  long velocityEvaluations() const { return velocity_evals_; }
+  // ∂f/∂y by difference quotients that follow the structure of the equations (on by default):
+  // the rows ż_i of f = [ż_i; z̈_i; ẋ_c] are exact ([0 I 0]); a velocity column repeats the
+  // velocity, force and forceStage stages at the positions, Rᵀ, M̂ and Cholesky factor of the
+  // unperturbed state (the position problem and massStage do not depend on ż); position and
+  // controller-state columns are full evaluations. Increments as CVODES's own dense difference
+  // quotients. Off: CVODES's difference quotients, a full evaluation per column.
+  void setStructuredJacobian(bool on) { structured_jacobian_ = on; }
+  bool providesJacobian() const override { return structured_jacobian_; }
+  void jacobian(double t, const double* y, double* jac, const JacobianContext& ctx) override;
   // After kinematics at an accepted time t: the dependent coordinate whose position solution is
   // furthest from the motion since the last accepted state, the remainder
   // |z - z_acc - ż_acc h - ½ (ż - ż_acc) h| (h = t - t_acc), among the coordinates where it exceeds
@@ -56,6 +67,9 @@ class MultibodyOde : public OdeSystem {
 
  private:
   void predict(double t, const double* y);
+  // f at (t, y) where y differs from the last full evaluation in ż_i only.
+  void velocityRhs(double t, const double* y, double* ydot);
+  void output(const double* y, double* ydot) const;
   Data<double>& d_;
   SolverOptions so_;
   VecX<double> z_acc_, zd_acc_, zdd_acc_;
@@ -68,7 +82,9 @@ class MultibodyOde : public OdeSystem {
   std::vector<int> dep_last_, rows_last_;
   double t_last_ = 0.0;
   bool have_last_ = false;
-  long evals_ = 0;
+  long evals_ = 0, velocity_evals_ = 0;
+  bool structured_jacobian_ = true;
+  std::vector<double> jac_y_, jac_f0_, jac_f_, last_y_;  // last_y_: the state of the last full evaluation
 };
 
 struct SimulationOptions {
@@ -102,6 +118,7 @@ struct SimulationOptions {
   bool start_in_equilibrium = false;  // vehicles: start from steady straight running
   double equilibrium_speed = 0.0;     // [m/s]
   double max_samples = 1e7;           // output samples per channel a run may record (memory bound)
+  bool structured_jacobian = true;    // MultibodyOde::setStructuredJacobian (off: CVODES's own)
 };
 
 // One output channel: a name (see docs/model-format.md for the naming), unit, and values.
@@ -118,6 +135,7 @@ struct SimulationResult {
   long singular_passes = 0;      // times the run took the augmented Lagrangian formulation
   double singular_seconds = 0;   // [s] of simulated time on it
   long rhs_evaluations = 0;
+  long velocity_evaluations = 0;  // velocity columns of the structured Jacobian (partial evaluations)
   double wall_seconds = 0.0;
   double max_position_residual = 0.0;
   std::vector<std::string> events;  // e.g. tire contact lost/regained, with times

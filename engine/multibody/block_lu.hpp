@@ -75,20 +75,27 @@ class BlockLU {
   // its unknowns in blockCols order.
   template <class Derived>
   typename Derived::PlainObject solveBlock(int k, const Eigen::MatrixBase<Derived>& r) const {
-    if (single_) return whole_.solve(r);
-    return blocks_[static_cast<size_t>(k)].lu.solve(r);
+    const Eigen::PartialPivLU<Mat>& lu = single_ ? whole_ : blocks_[static_cast<size_t>(k)].lu;
+    if constexpr (std::is_same_v<S, double>) {
+      typename Derived::PlainObject x = r;
+      solveInPlace(lu, x.data(), x.rows(), x.cols(), x.rows());
+      return x;
+    } else {
+      return lu.solve(r);
+    }
   }
 
   // x = A⁻¹ b for a vector or a matrix of right-hand sides.
   template <class Derived>
   typename Derived::PlainObject solve(const Eigen::MatrixBase<Derived>& b) const {
-    if (single_) return whole_.solve(b);
+    if (single_) return solveBlock(0, b);
     typename Derived::PlainObject x(b.rows(), b.cols());
-    for (const Block& bl : blocks_) {
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      const Block& bl = blocks_[k];
       const Eigen::Index m = static_cast<Eigen::Index>(bl.rows.size());
       typename Derived::PlainObject r(m, b.cols());
       for (Eigen::Index i = 0; i < m; ++i) r.row(i) = b.row(bl.rows[static_cast<size_t>(i)]);
-      const typename Derived::PlainObject xb = bl.lu.solve(r);
+      const typename Derived::PlainObject xb = solveBlock(static_cast<int>(k), r);
       for (Eigen::Index i = 0; i < m; ++i) x.row(bl.cols[static_cast<size_t>(i)]) = xb.row(i);
     }
     return x;
@@ -134,6 +141,42 @@ class BlockLU {
     Eigen::PartialPivLU<Mat> lu;
     double norm1 = 0;
   };
+
+  // x ← A⁻¹ x for the m × cols column-major x (leading dimension ld), A = P⁻¹ L U as `lu` holds
+  // it: the permutation, then column-oriented forward and back substitution. For the coach's
+  // blocks of 10 and 11 with a few right-hand sides this is a fraction of the instructions of
+  // Eigen's general triangular solvers, whose blocking and packing are sized for large systems
+  // (9 k instructions per block solve of the dependent rows of R; same arithmetic, other order of
+  // the rounding).
+  static void solveInPlace(const Eigen::PartialPivLU<Mat>& lu, double* x, Eigen::Index m, Eigen::Index cols, Eigen::Index ld) {
+    const Mat& LU = lu.matrixLU();
+    const auto& perm = lu.permutationP().indices();
+    const double* a = LU.data();
+    double tmp[64];
+    std::vector<double> big;
+    double* y = tmp;
+    if (m > 64) {
+      big.resize(static_cast<size_t>(m));
+      y = big.data();
+    }
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      double* xc = x + c * ld;
+      for (Eigen::Index i = 0; i < m; ++i) y[perm(i)] = xc[i];  // P b
+      for (Eigen::Index j = 0; j < m; ++j) {  // L (unit lower)
+        const double yj = y[j];
+        if (yj == 0.0) continue;
+        const double* col = a + j * m;
+        for (Eigen::Index i = j + 1; i < m; ++i) y[i] -= col[i] * yj;
+      }
+      for (Eigen::Index j = m; j-- > 0;) {  // U
+        const double* col = a + j * m;
+        const double yj = y[j] /= col[j];
+        if (yj == 0.0) continue;
+        for (Eigen::Index i = 0; i < j; ++i) y[i] -= col[i] * yj;
+      }
+      for (Eigen::Index i = 0; i < m; ++i) xc[i] = y[i];
+    }
+  }
 
   // The connected components of the rows and columns joined by nonzero entries, each square;
   // false (one block) for AD scalars, a single component, or a component that is not square

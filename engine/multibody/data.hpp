@@ -69,6 +69,14 @@ struct Data {
   // Constraints: values, Jacobian Φ_z, and Φ̈ at z̈ = 0 (the acceleration bias).
   VecX<S> phi, phi_bias;
   MatX<S> phi_z;
+  // Structural zeros of Φ_z: a row is invariant under a rigid motion of all the nodes it
+  // involves together, so its derivative along a coordinate that every one of them descends
+  // from (the coach's chassis coordinates for every suspension loop) is identically zero, for
+  // any geometry and parameter values. row_common[r]: how many trailing entries (root last) of
+  // the paths of row r's nodes are such common ancestors (0 when the row involves ground);
+  // row_uses[r][k]: whether Φ_z(r, k) is not a structural zero. (Set at construction.)
+  std::vector<int> row_common;
+  std::vector<std::vector<char>> row_uses;
   BlockLU<S> lu_dep;  // factorization of Φ_d (selected rows × dependent), loop by loop
   // Traceless AD only: the factorization of Φ_d's values from a double evaluation at the same
   // state. When set, solves with Φ_d use x = A⁻¹ b, dx = A⁻¹ (db - dA x) in double arithmetic
@@ -97,6 +105,7 @@ struct Data {
   // Workspace of the second transformation: Rᵀ (independent × all), Rᵀ M, and the dependent
   // block's right-hand sides and solutions (kept to avoid allocation per evaluation).
   MatX<S> RtT, MRT, dep_rhs, dep_sol;
+  VecX<S> dep_k;  // one block's right-hand side for k
   // The nonzero pattern of Rᵀ by coordinate: rt_rows[k] lists the independent coordinates (rows
   // of RtT) whose column k may be nonzero: {c} for independent coordinate c, the independent
   // coordinates its closure block involves for a dependent one, none for a driven one.

@@ -55,7 +55,17 @@ template <class S> void setDriven(Data<S>& d, double t);
 // Bias accelerations (z̈ = 0) of the nodes and Φ̈ at z̈ = 0.
 template <class S> void biasAccelerations(Data<S>& d);
 // Dynamics stage: Maggi's equations for z̈_i, then all z̈. Needs d.F and d.Qjoint.
+// massStage then forceStage.
 template <class S> void solveDynamics(Data<S>& d);
+// Its position-dependent half: composite inertias, the tree mass matrix, Rᵀ (dependent rows
+// from Φ_d R_d = -Φ_i), Maggi's matrix M̂ = Rᵀ M R and its Cholesky factor. Needs the
+// position stage with Φ_z and its factorisation.
+template <class S> void massStage(Data<S>& d);
+// The other half, at the positions of the last massStage: velocity terms and forces to Q,
+// k (bias and driven accelerations), Q̂ = Rᵀ (Q - M k), z̈_i = M̂⁻¹ Q̂ and all z̈. Needs the
+// velocity and bias stages and d.F, d.Qjoint. Evaluations that change only velocities (the
+// velocity columns of the Jacobian) repeat this half alone.
+template <class S> void forceStage(Data<S>& d);
 // Its first part: the tree mass matrix d.Mz and forces d.Qz (velocity terms included) in all
 // coordinates, M z̈ = Q for an open tree (no constraints, no partition used).
 template <class S> void treeDynamics(Data<S>& d);

@@ -45,6 +45,33 @@ Data<S>::Data(const Model& m) : model(&m) {
   Mz = MatX<S>::Zero(ni, ni);
   Qz = VecX<S>::Zero(ni);
   kvec = VecX<S>::Zero(ni);
+  // Structural zeros of Φ_z (Data::row_common, row_uses).
+  row_common.assign(m.rows.size(), 0);
+  row_uses.assign(m.rows.size(), std::vector<char>(n, 0));
+  for (size_t i = 0; i < m.rows.size(); ++i) {
+    const ConstraintRow& cr = m.rows[i];
+    std::vector<int> nodes = {cr.a, cr.b};
+    if (cr.kind == ConstraintRow::Kind::PointAlong) nodes.push_back(cr.c);
+    bool ground = false;
+    for (int nd : nodes) ground = ground || nd < 0;
+    if (!ground) {
+      // The common suffix (root last) of the nodes' paths.
+      const std::vector<int>& p0 = m.nodes[static_cast<size_t>(nodes[0])].path;
+      size_t common = p0.size();
+      for (int nd : nodes) {
+        const std::vector<int>& pk = m.nodes[static_cast<size_t>(nd)].path;
+        size_t c = 0;
+        while (c < common && c < pk.size() && pk[pk.size() - 1 - c] == p0[p0.size() - 1 - c]) ++c;
+        common = c;
+      }
+      row_common[i] = static_cast<int>(common);
+    }
+    for (int nd : nodes) {
+      if (nd < 0) continue;
+      const std::vector<int>& pk = m.nodes[static_cast<size_t>(nd)].path;
+      for (size_t q = 0; q + static_cast<size_t>(row_common[i]) < pk.size(); ++q) row_uses[i][static_cast<size_t>(pk[q])] = 1;
+    }
+  }
   resetParameters(*this);
   // Default partition: every non-driven coordinate independent, no constraint rows.
   for (int k = 0; k < m.nq(); ++k) {
@@ -176,12 +203,18 @@ void positionKinematics(Data<S>& d) {
   }
 }
 
-// Adds j · b_k to row r of Φ_z for every node k on the path of node n to the root.
+// Adds j · b_k to row r of Φ_z for every node k on the path of node n to the root, but for the
+// row's common ancestors (Data::row_common: their terms cancel exactly; left out, the entries
+// are exact zeros instead of rounding noise, and Rᵀ has fewer nonzeros).
 template <class S>
 void addJacobianRow(Data<S>& d, Eigen::Index r, int n, const Vec6<S>& j) {
   if (n < 0) return;
-  for (int k : d.model->nodes[static_cast<size_t>(n)].path)
+  const std::vector<int>& path = d.model->nodes[static_cast<size_t>(n)].path;
+  const size_t end = path.size() - static_cast<size_t>(d.row_common[static_cast<size_t>(r)]);
+  for (size_t q = 0; q < end; ++q) {
+    const int k = path[q];
     d.phi_z(r, k) += j.dot(d.b[static_cast<size_t>(k)]);
+  }
 }
 
 template <class S>
@@ -621,32 +654,21 @@ Vec6<S> velocityTerms(const Data<S>& d, size_t i) {
   return h;
 }
 
+// Composite inertias tip to base and the tree mass matrix M_ij = b_iᵀ M̄_j b_j for i on the
+// path of j (positions only).
 template <class S>
-void treeDynamics(Data<S>& d) {
+void compositeMass(Data<S>& d) {
   const Model& m = *d.model;
   const size_t n = m.nodes.size();
-  // Composite inertia and effective force per node, tip to base. A body's effective force is
-  // F - h - M A0, where h = [m ω×v_G; c × (m ω×v_G) + ω × J_G ω] are the velocity terms.
-  for (size_t k = 0; k < n; ++k) {
-    d.Mbar[k].setZero();
-    d.Fbar[k].setZero();
-  }
+  for (size_t k = 0; k < n; ++k) d.Mbar[k].setZero();
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     const int nd = m.bodies[i].node;
-    if (nd < 0) continue;
-    const size_t k = static_cast<size_t>(nd);
-    const Mat6<S> Mb = bodyInertia(d.mass[i], d.c[i], d.J[i]);
-    const Vec6<S> h = velocityTerms(d, i);
-    d.Mbar[k] += Mb;
-    d.Fbar[k] += d.F[i] - h - Mb * d.A0[k];
+    if (nd >= 0) d.Mbar[static_cast<size_t>(nd)] += bodyInertia(d.mass[i], d.c[i], d.J[i]);
   }
   for (size_t kk = n; kk-- > 0;) {
     const int pa = m.nodes[kk].parent;
-    if (pa < 0) continue;
-    d.Mbar[static_cast<size_t>(pa)] += d.Mbar[kk];
-    d.Fbar[static_cast<size_t>(pa)] += d.Fbar[kk];
+    if (pa >= 0) d.Mbar[static_cast<size_t>(pa)] += d.Mbar[kk];
   }
-  // Tree mass matrix M_ij = b_iᵀ M̄_j b_j for i on the path of j, and forces Q_k = b_kᵀ F̄_k.
   for (size_t j = 0; j < n; ++j) {
     const Vec6<S> w = d.Mbar[j] * d.b[j];
     for (int i : m.nodes[j].path) {
@@ -654,29 +676,52 @@ void treeDynamics(Data<S>& d) {
       d.Mz(i, static_cast<Eigen::Index>(j)) = mij;
       d.Mz(static_cast<Eigen::Index>(j), i) = mij;
     }
-    d.Qz(static_cast<Eigen::Index>(j)) = d.b[j].dot(d.Fbar[j]) + d.Qjoint(static_cast<Eigen::Index>(j));
   }
 }
 
+// Effective forces per node, tip to base: a body's is F - h - M A0, h = [m ω×v_G;
+// c × (m ω×v_G) + ω × J_G ω] its velocity terms; Q_k = b_kᵀ F̄_k + Qjoint_k.
 template <class S>
-void solveDynamics(Data<S>& d) {
-  treeDynamics(d);
+void compositeForces(Data<S>& d) {
   const Model& m = *d.model;
   const size_t n = m.nodes.size();
+  for (size_t k = 0; k < n; ++k) d.Fbar[k].setZero();
+  for (size_t i = 0; i < m.bodies.size(); ++i) {
+    const int nd = m.bodies[i].node;
+    if (nd < 0) continue;
+    const size_t k = static_cast<size_t>(nd);
+    d.Fbar[k] += d.F[i] - velocityTerms(d, i) - bodyInertiaTimes(d.mass[i], d.c[i], d.J[i], d.A0[k]);
+  }
+  for (size_t kk = n; kk-- > 0;) {
+    const int pa = m.nodes[kk].parent;
+    if (pa >= 0) d.Fbar[static_cast<size_t>(pa)] += d.Fbar[kk];
+  }
+  for (size_t j = 0; j < n; ++j)
+    d.Qz(static_cast<Eigen::Index>(j)) = d.b[j].dot(d.Fbar[j]) + d.Qjoint(static_cast<Eigen::Index>(j));
+}
+
+template <class S>
+void treeDynamics(Data<S>& d) {
+  compositeMass(d);
+  compositeForces(d);
+}
+
+template <class S>
+void massStage(Data<S>& d) {
+  const Model& m = *d.model;
+  const size_t n = m.nodes.size();
+  compositeMass(d);
   // Second velocity transformation z' = R z'_i + k, built as Rᵀ: unit columns for the
-  // independent coordinates, the dependent ones from Φ_d R_d = -Φ_i, k from the constraint bias
-  // and the driven accelerations. Φ_d is solved block by block (BlockLU: one block per set of
-  // loops that share no dependent coordinate), each block for the independent coordinates its
-  // equations involve only: the other columns of its R_d rows are zero. The pattern (rt_rows)
-  // then drives the products below, so their cost follows the nonzeros of R (the coach's Rᵀ:
-  // 107 of 16 × 37 entries). For AD scalars every block takes every independent coordinate (an
-  // entry whose value is zero may carry a derivative).
+  // independent coordinates, the dependent ones from Φ_d R_d = -Φ_i (k: forceStage). Φ_d is
+  // solved block by block (BlockLU: one block per set of loops that share no dependent
+  // coordinate), each block for the independent coordinates its equations involve only: the
+  // other columns of its R_d rows are zero. The pattern (rt_rows) then drives the products
+  // below, so their cost follows the nonzeros of R.
   const auto& P = d.part;
   const Eigen::Index nz = static_cast<Eigen::Index>(n);
   const Eigen::Index ni = static_cast<Eigen::Index>(P.indep.size());
   const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
   d.RtT.setZero(ni, nz);
-  d.kvec.setZero();
   d.rt_rows.resize(n);
   for (auto& r : d.rt_rows) r.clear();
   for (Eigen::Index c = 0; c < ni; ++c) {
@@ -684,7 +729,6 @@ void solveDynamics(Data<S>& d) {
     d.RtT(c, k) = S(1);
     d.rt_rows[static_cast<size_t>(k)].push_back(static_cast<int>(c));
   }
-  for (int k : P.driven) d.kvec(k) = d.zdd(k);
   if (nr > 0) {
     const auto& lu = d.lu_dep;
     for (int bk = 0; bk < lu.blocks(); ++bk) {
@@ -693,32 +737,36 @@ void solveDynamics(Data<S>& d) {
       const Eigen::Index mb = static_cast<Eigen::Index>(brows.size());
       auto& cols = d.block_cols;
       cols.clear();
+      // Double: the nonzero entries; AD scalars: every entry that is not a structural zero (an
+      // entry whose value is zero may carry a derivative).
       for (Eigen::Index c = 0; c < ni; ++c) {
-        bool used = !std::is_same_v<S, double>;
-        for (Eigen::Index r = 0; !used && r < mb; ++r)
-          used = value(d.phi_z(P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])], P.indep[static_cast<size_t>(c)])) != 0.0;
+        bool used = false;
+        for (Eigen::Index r = 0; !used && r < mb; ++r) {
+          const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
+          const int k = P.indep[static_cast<size_t>(c)];
+          used = std::is_same_v<S, double> ? value(d.phi_z(row, k)) != 0.0
+                                           : d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(k)] != 0;
+        }
         if (used) cols.push_back(static_cast<int>(c));
       }
       const Eigen::Index nc = static_cast<Eigen::Index>(cols.size());
-      d.dep_rhs.resize(mb, nc + 1);
+      for (Eigen::Index q = 0; q < mb; ++q)
+        d.rt_rows[static_cast<size_t>(P.dep[static_cast<size_t>(bcols[static_cast<size_t>(q)])])] = cols;
+      if (nc == 0) continue;
+      d.dep_rhs.resize(mb, nc);
       for (Eigen::Index r = 0; r < mb; ++r) {
         const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
         for (Eigen::Index c = 0; c < nc; ++c) d.dep_rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(cols[static_cast<size_t>(c)])]);
-        S s = d.phi_bias(row);
-        for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
-        d.dep_rhs(r, nc) = -s;
       }
       d.dep_sol = lu.solveBlock(bk, d.dep_rhs);
       for (Eigen::Index q = 0; q < mb; ++q) {
         const Eigen::Index k = P.dep[static_cast<size_t>(bcols[static_cast<size_t>(q)])];
         for (Eigen::Index c = 0; c < nc; ++c) d.RtT(cols[static_cast<size_t>(c)], k) = d.dep_sol(q, c);
-        d.kvec(k) = d.dep_sol(q, nc);
-        d.rt_rows[static_cast<size_t>(k)] = cols;
       }
     }
   }
-  // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k). Rᵀ M uses the tree sparsity of M
-  // (M_ij ≠ 0 only when one of i, j is on the other's path) and the pattern of Rᵀ.
+  // Maggi's matrix Rᵀ M R. Rᵀ M uses the tree sparsity of M (M_ij ≠ 0 only when one of i, j
+  // is on the other's path) and the pattern of Rᵀ.
   d.MRT.setZero(ni, nz);
   for (size_t j = 0; j < n; ++j) {
     const Eigen::Index jj = static_cast<Eigen::Index>(j);
@@ -730,15 +778,21 @@ void solveDynamics(Data<S>& d) {
         for (int c : rows_j) d.MRT(c, i) += mij * d.RtT(c, jj);
     }
   }
+  // M̂ = (Rᵀ M) R over the pattern of Rᵀ. (In double as plain loops over contiguous columns:
+  // Eigen's expressions on dynamic-size columns of 16 cost several times the arithmetic here.)
   d.Mhat.setZero(ni, ni);
-  d.Qhat.setZero(ni);
   for (size_t k = 0; k < n; ++k) {
     const Eigen::Index kk = static_cast<Eigen::Index>(k);
     for (int c : d.rt_rows[k]) {
-      d.Mhat.col(c) += d.RtT(c, kk) * d.MRT.col(kk);
-      d.Qhat(c) += d.RtT(c, kk) * d.Qz(kk);
+      if constexpr (std::is_same_v<S, double>) {
+        const double r = d.RtT(c, kk);
+        const double* src = d.MRT.col(kk).data();
+        double* dst = d.Mhat.col(c).data();
+        for (Eigen::Index i = 0; i < ni; ++i) dst[i] += r * src[i];
+      } else {
+        d.Mhat.col(c) += d.RtT(c, kk) * d.MRT.col(kk);
+      }
     }
-    if (!std::is_same_v<S, double> || value(d.kvec(kk)) != 0.0) d.Qhat -= d.MRT.col(kk) * d.kvec(kk);
   }
   d.Rt = d.RtT.transpose();
   d.llt.compute(d.Mhat);
@@ -746,6 +800,51 @@ void solveDynamics(Data<S>& d) {
     throw NumericalError(d.t, "reduced mass matrix RᵀMR is not positive definite (a body "
                               "without mass on an independent coordinate, or a singular "
                               "coordinate partition)");
+}
+
+template <class S>
+void forceStage(Data<S>& d) {
+  const size_t n = d.model->nodes.size();
+  compositeForces(d);
+  // k of z' = R z'_i + k: the driven accelerations and, for the dependent coordinates,
+  // Φ_d k_d = -(Φ̈_bias + Φ_k z̈_k), block by block.
+  const auto& P = d.part;
+  const Eigen::Index ni = static_cast<Eigen::Index>(P.indep.size());
+  d.kvec.setZero();
+  for (int k : P.driven) d.kvec(k) = d.zdd(k);
+  if (!P.rows.empty()) {
+    const auto& lu = d.lu_dep;
+    for (int bk = 0; bk < lu.blocks(); ++bk) {
+      const auto& brows = lu.blockRows(bk);
+      const auto& bcols = lu.blockCols(bk);
+      const Eigen::Index mb = static_cast<Eigen::Index>(brows.size());
+      VecX<S>& rhs = d.dep_k;
+      rhs.resize(mb);
+      for (Eigen::Index r = 0; r < mb; ++r) {
+        const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
+        S s = d.phi_bias(row);
+        for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
+        rhs(r) = -s;
+      }
+      const VecX<S> kd = lu.solveBlock(bk, rhs);
+      for (Eigen::Index q = 0; q < mb; ++q) d.kvec(P.dep[static_cast<size_t>(bcols[static_cast<size_t>(q)])]) = kd(q);
+    }
+  }
+  // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k).
+  d.Qhat.setZero(ni);
+  for (size_t k = 0; k < n; ++k) {
+    const Eigen::Index kk = static_cast<Eigen::Index>(k);
+    for (int c : d.rt_rows[k]) d.Qhat(c) += d.RtT(c, kk) * d.Qz(kk);
+    if constexpr (std::is_same_v<S, double>) {
+      const double kv = d.kvec(kk);
+      if (kv == 0.0) continue;
+      const double* src = d.MRT.col(kk).data();
+      double* dst = d.Qhat.data();
+      for (Eigen::Index i = 0; i < ni; ++i) dst[i] -= kv * src[i];
+    } else {
+      d.Qhat -= d.MRT.col(kk) * d.kvec(kk);
+    }
+  }
   d.zdd_i = d.llt.solve(d.Qhat);
   for (size_t k = 0; k < n; ++k) {
     const Eigen::Index kk = static_cast<Eigen::Index>(k);
@@ -753,6 +852,12 @@ void solveDynamics(Data<S>& d) {
     for (int c : d.rt_rows[k]) a += d.RtT(c, kk) * d.zdd_i(c);
     d.zdd(kk) = a;
   }
+}
+
+template <class S>
+void solveDynamics(Data<S>& d) {
+  massStage(d);
+  forceStage(d);
 }
 
 template <class S>
@@ -859,6 +964,8 @@ S kineticEnergy(const Data<S>& d) {
   template void solveVelocity<S>(Data<S>&);                                                \
   template void biasAccelerations<S>(Data<S>&);                                            \
   template void solveDynamics<S>(Data<S>&);                                                \
+  template void massStage<S>(Data<S>&);                                                    \
+  template void forceStage<S>(Data<S>&);                                                   \
   template void treeDynamics<S>(Data<S>&);                                                 \
   template void bodyVelocities<S>(Data<S>&);                                               \
   template void setDriven<S>(Data<S>&, double);                                            \

@@ -91,7 +91,7 @@ class SensitivityOde : public MultibodyOde {
   // ∂f/∂y for the Newton matrix, from the same AD evaluation as the sensitivity right-hand
   // side: unit seeds on the state (the wide type's chunks: the state has more than 4 components).
   bool providesJacobian() const override { return true; }
-  void jacobian(double t, const double* y, double* jac) override {
+  void jacobian(double t, const double* y, double* jac, const JacobianContext&) override {
     const size_t n = static_cast<size_t>(size());
     const size_t chunk = method_ == SensitivityMethod::FullAD ? params_.size() : n;  // FullAD: ADOL-C's directions
     seeds_.assign(chunk, std::vector<double>(n, 0.0));
@@ -374,7 +374,7 @@ class SensitivityHooks : public SimulationHooks {
     }
     ode_->directional(t, y.data(), sp.data(), true, op.data(), static_cast<int>(ns));
     MatX<double> fy(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    ode_->jacobian(t, y.data(), fy.data());
+    ode_->jacobian(t, y.data(), fy.data(), {});
     const Eigen::Index nu = static_cast<Eigen::Index>(lay.unknowns.size());
     const Eigen::Index ne = static_cast<Eigen::Index>(lay.equations.size());
     MatX<double> B(ne, static_cast<Eigen::Index>(ns)), A(ne, nu);

@@ -34,8 +34,11 @@ struct SolverOptions {
   int ad_corrections = 1;
 };
 
-// Position stage: node poses R, p and screw axes b from d.z (no constraint solving).
+// Position stage: node poses R, p and screw axes b from d.z (no constraint solving), then the
+// bodies' centres of mass and inertias in ground axes (nodeFrames, then bodyFrames).
 template <class S> void positionKinematics(Data<S>& d);
+template <class S> void nodeFrames(Data<S>& d);
+template <class S> void bodyFrames(Data<S>& d);
 // Constraint values (and Jacobian Φ_z when `jacobian`) at the current position.
 template <class S> void evaluateConstraints(Data<S>& d, bool jacobian);
 // Set driven coordinates at time t, then solve Φ(z) = 0 for the dependent coordinates,

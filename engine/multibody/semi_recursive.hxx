@@ -162,6 +162,12 @@ Vec3<S> rowPoint(const Data<S>& d, size_t i, bool b) {
 // ---------------------------------------------------------------------------------------------
 template <class S>
 void positionKinematics(Data<S>& d) {
+  nodeFrames(d);
+  bodyFrames(d);
+}
+
+template <class S>
+void nodeFrames(Data<S>& d) {
   const Model& m = *d.model;
   for (size_t k = 0; k < m.nodes.size(); ++k) {
     const Node& nd = m.nodes[k];
@@ -193,6 +199,11 @@ void positionKinematics(Data<S>& d) {
       d.b[k] << u, Vec3<S>::Zero();  // b = [u; 0]
     }
   }
+}
+
+template <class S>
+void bodyFrames(Data<S>& d) {
+  const Model& m = *d.model;
   // Body centres of mass and inertias in ground axes.
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     const int n = m.bodies[i].node;
@@ -477,8 +488,9 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   // (quadratic convergence) is typically that far below the tolerance. Without the margin the
   // coach's difference-quotient Jacobians saw 1e-12-level noise and its run took 4 % more steps.
   const double first_tol = 1e-2 * o.position_tol;
+  // (The constraints need the node frames only: the bodies' frames follow once, at the solution.)
   for (int it = 0;; ++it) {
-    positionKinematics(d);
+    nodeFrames(d);
     evaluateConstraints(d, true);
     double err = 0;
     for (Eigen::Index i = 0; i < nr; ++i) {
@@ -489,12 +501,18 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
       for (Eigen::Index j = 0; j < nr; ++j) Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
     d.lu_dep.compute(Jd);
     d.newton_iterations = it;
-    if (corrections_left == 0) break;
+    if (corrections_left == 0) {
+      bodyFrames(d);
+      break;
+    }
     if (corrections_left > 0) {
       --corrections_left;
     } else if (err <= (it == 0 ? first_tol : o.position_tol) ||
                (it > 0 && positionStalledAtRounding(d, err, err_prev, step_prev, o))) {
-      if (plain) break;
+      if (plain) {
+        bodyFrames(d);
+        break;
+      }
       corrections_left = std::max(0, o.ad_corrections - 1);
     }
     if (!std::isfinite(err) || it >= o.position_max_iter)
@@ -958,6 +976,8 @@ S kineticEnergy(const Data<S>& d) {
   template void resetParameters<S>(Data<S>&);                                              \
   template void resolveConstants<S>(Data<S>&);                                             \
   template void positionKinematics<S>(Data<S>&);                                           \
+  template void nodeFrames<S>(Data<S>&);                                                   \
+  template void bodyFrames<S>(Data<S>&);                                                   \
   template void evaluateConstraints<S>(Data<S>&, bool);                                    \
   template VecX<double> constraintRoundingScales<S>(const Data<S>&);                       \
   template void solvePosition<S>(Data<S>&, double, const SolverOptions&);                  \

@@ -146,14 +146,16 @@ void MultibodyOde::jacobian(double t, const double* y, double* jac, const Jacobi
     jac_y_[j] = y[j];
     column(j, (y[j] + inc) - y[j]);
   }
-  for (size_t j = 0; j < nn; ++j) {
-    if (j >= static_cast<size_t>(ni) && j < static_cast<size_t>(2 * ni)) continue;
+  // Coordinates, then controller states: full evaluations.
+  auto full_column = [&](size_t j) {
     const double inc = increment(j);
     jac_y_[j] = y[j] + inc;
     rhs(t, jac_y_.data(), jac_f_.data());
     jac_y_[j] = y[j];
     column(j, (y[j] + inc) - y[j]);
-  }
+  };
+  for (size_t j = 0; j < static_cast<size_t>(ni); ++j) full_column(j);
+  for (size_t j = static_cast<size_t>(2 * ni); j < nn; ++j) full_column(j);
 }
 
 bool MultibodyOde::evaluatedAt(double t) const {

@@ -105,7 +105,6 @@ struct Data {
   // Workspace of the second transformation: Rᵀ (independent × all), Rᵀ M, and the dependent
   // block's right-hand sides and solutions (kept to avoid allocation per evaluation).
   MatX<S> RtT, MRT, dep_rhs, dep_sol;
-  VecX<S> dep_k;  // one block's right-hand side for k
   // The nonzero pattern of Rᵀ by coordinate: rt_rows[k] lists the independent coordinates (rows
   // of RtT) whose column k may be nonzero: {c} for independent coordinate c, the independent
   // coordinates its closure block involves for a dependent one, none for a driven one.

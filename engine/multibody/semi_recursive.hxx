@@ -825,28 +825,22 @@ void forceStage(Data<S>& d) {
   const size_t n = d.model->nodes.size();
   compositeForces(d);
   // k of z' = R z'_i + k: the driven accelerations and, for the dependent coordinates,
-  // Φ_d k_d = -(Φ̈_bias + Φ_k z̈_k), block by block.
+  // Φ_d k_d = -(Φ̈_bias + Φ_k z̈_k) (BlockLU::solve goes block by block).
   const auto& P = d.part;
   const Eigen::Index ni = static_cast<Eigen::Index>(P.indep.size());
+  const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
   d.kvec.setZero();
   for (int k : P.driven) d.kvec(k) = d.zdd(k);
-  if (!P.rows.empty()) {
-    const auto& lu = d.lu_dep;
-    for (int bk = 0; bk < lu.blocks(); ++bk) {
-      const auto& brows = lu.blockRows(bk);
-      const auto& bcols = lu.blockCols(bk);
-      const Eigen::Index mb = static_cast<Eigen::Index>(brows.size());
-      VecX<S>& rhs = d.dep_k;
-      rhs.resize(mb);
-      for (Eigen::Index r = 0; r < mb; ++r) {
-        const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
-        S s = d.phi_bias(row);
-        for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
-        rhs(r) = -s;
-      }
-      const VecX<S> kd = lu.solveBlock(bk, rhs);
-      for (Eigen::Index q = 0; q < mb; ++q) d.kvec(P.dep[static_cast<size_t>(bcols[static_cast<size_t>(q)])]) = kd(q);
+  if (nr > 0) {
+    VecX<S> rhs(nr);
+    for (Eigen::Index r = 0; r < nr; ++r) {
+      const Eigen::Index row = P.rows[static_cast<size_t>(r)];
+      S s = d.phi_bias(row);
+      for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
+      rhs(r) = -s;
     }
+    const VecX<S> kd = d.lu_dep.solve(rhs);
+    for (Eigen::Index r = 0; r < nr; ++r) d.kvec(P.dep[static_cast<size_t>(r)]) = kd(r);
   }
   // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k).
   d.Qhat.setZero(ni);

@@ -37,6 +37,7 @@ inline const std::string kSrc = CAMBER_SOURCE_DIR;
 inline const std::string kPendulum = kSrc + "/models/benchmarks/a01-pendulum.json";
 inline const std::string kCoach = kSrc + "/models/coach/coach.json";
 inline const std::string kSteer = kSrc + "/models/maneuvers/step-steer.json";
+inline const std::string kLane = kSrc + "/models/maneuvers/double-lane-change.json";
 inline const std::string kBumps = kSrc + "/models/maneuvers/speed-bumps.json";
 inline const std::string kTir = kSrc + "/assets/tires/truck_315-80R22.5_pac2002.tir";
 

@@ -19,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kBumps, test::kTir, test::readJson, test::writeJson;
+using test::kSrc, test::kPendulum, test::kCoach, test::kSteer, test::kLane, test::kBumps, test::kTir, test::readJson, test::writeJson;
 
 
 struct Case {
@@ -224,6 +224,12 @@ std::vector<Case> catalogue() {
                      j["path"] = {{"x_start", 20}, {"vehicle_width", 2.5}, {"vehicle_front", 6}, {"vehicle_rear", 6}};
                    },
                    {"man.json", "driver", "missing"}),
+      maneuverCase("near point beyond the far one", kLane, [](Json& j) { j["driver"]["near_preview_time"] = 1.2; },
+                   {"man.json", "/driver/near_preview_time", "shorter than preview_time"}),
+      maneuverCase("near point without its gain", kLane, [](Json& j) { j["driver"].erase("near_gain"); },
+                   {"man.json", "driver", "near_gain", "missing"}),
+      maneuverCase("near gain negative", kLane, [](Json& j) { j["driver"]["near_gain"] = -1.0; },
+                   {"man.json", "/driver/near_gain"}),
       maneuverCase("analysis on a step steer", kSteer, [](Json& j) { j["analysis"] = {{"ay_min", 0.5}}; },
                    {"man.json", "/analysis", "steady_state"}),
       maneuverCase("steady state without speed", kSteer,

@@ -87,8 +87,9 @@ TEST(Iso3888, DriverHoldsAStraightCourse) {
 }
 
 // The coach completes the course at three tolerances: it follows the path (largest deviation
-// under 0.5 m; 0.29 m measured), is back on the centre line at the end, and the metrics agree
-// across tolerances.
+// under 0.7 m; 0.54 m measured), keeps every footprint corner inside the cone lanes (0.105 m
+// of clearance measured, at the exit lane), is back on the centre line at the end, and the
+// metrics agree across tolerances.
 TEST(Iso3888, CoachCompletesTheLaneChange) {
   const Model coach = loadModel(path("models/coach/coach.json"));
   double first = -1;
@@ -99,7 +100,9 @@ TEST(Iso3888, CoachCompletesTheLaneChange) {
     const Evaluation ev = evaluateRun(m, man, r, nullptr);
     ASSERT_TRUE(ev.has_iso3888);
     const LaneChangeMetrics& k = ev.iso3888;
-    EXPECT_LT(k.path_error_max, 0.5) << rtol;
+    EXPECT_LT(k.path_error_max, 0.7) << rtol;
+    EXPECT_FALSE(k.cones_hit) << rtol;
+    EXPECT_GT(k.min_clearance, 0.05) << rtol;
     EXPECT_GT(k.ay_peak, 1.0) << rtol;
     EXPECT_LT(k.ay_peak, 6.0) << rtol;
     EXPECT_LT(std::abs(test::channel(r, "vehicle.cg.y").back()), 0.2) << rtol;
@@ -108,6 +111,44 @@ TEST(Iso3888, CoachCompletesTheLaneChange) {
     if (first < 0) first = k.path_error_rms;
     else EXPECT_NEAR(k.path_error_rms, first, 1e-3 * first) << rtol;
   }
+}
+
+// The two-point driver's near point: with the near point moved onto the far one, the command
+// g e + g_n e_n is (g + g_n) e, a single-point driver of the summed gain (the same run but for
+// rounding, which moves the integrator's steps: 5e-8 m of a 3.5 m offset at rtol 1e-6); with its
+// own distance it steers differently.
+TEST(Iso3888, NearPointOnTheFarPointIsASinglePointDriverOfTheSummedGain) {
+  const Maneuver man = lane(1e-6);
+  ASSERT_GT(man.driver_near_gain, 0.0);
+  const Model two = applyManeuver(loadModel(path("models/coach/coach.json")), man);
+  const Driver* dr = nullptr;
+  for (const Driver& d : two.drivers)
+    if (d.follower) dr = &d;
+  ASSERT_TRUE(dr);
+  auto variant = [&](double near_preview, double near_gain, double gain) {
+    Model m = two;
+    for (Driver& d : m.drivers)
+      if (d.follower) {
+        auto f = std::make_shared<PathFollower>(*d.follower);
+        f->near_preview = near_preview;
+        f->near_gain = near_gain;
+        f->gain = gain;
+        d.follower = f;
+      }
+    return test::channel(simulate(m, maneuverOptions(man)), "vehicle.cg.y");
+  };
+  const PathFollower& f = *dr->follower;
+  const std::vector<double> merged = variant(f.preview, f.near_gain, f.gain);
+  const std::vector<double> summed = variant(f.preview, 0.0, f.gain + f.near_gain);
+  const std::vector<double> own = variant(f.near_preview, f.near_gain, f.gain);
+  ASSERT_EQ(merged.size(), summed.size());
+  double diff = 0, other = 0;
+  for (size_t k = 0; k < merged.size(); ++k) {
+    diff = std::max(diff, std::abs(merged[k] - summed[k]));
+    other = std::max(other, std::abs(own[k] - summed[k]));
+  }
+  EXPECT_LT(diff, 1e-6) << "the near point on the far one is the summed gain";
+  EXPECT_GT(other, 1e-2) << "a near point of its own steers differently";
 }
 
 // The path error's exact gradient against central differences of whole runs.

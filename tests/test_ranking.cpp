@@ -3,9 +3,11 @@
 // known, then on a model whose free length moves only the static configuration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/core/errors.hpp"
+#include "engine/io/model_loader.hpp"
 #include "engine/sensitivity/ranking.hpp"
 #include "test_support.hpp"
 
@@ -117,6 +119,80 @@ TEST(Ranking, RelativeSensitivityIsGuardedAtTheNoiseFloor) {
   const auto rank = rankParameters(s.m, s.r, o);
   EXPECT_EQ(rank[0].name, "p2");
   EXPECT_TRUE(std::isnan(rank[0].relative));
+}
+
+// The coordinates a vehicle's run accumulates (the bodywork's ground x, y, heading and the wheels'
+// spin angles): the coach's seven, none for a mechanism; by change from t = 0 the coordinate
+// ranking takes the yaw rate for the heading and leaves the ground position and the spin angles
+// out, the raw (paper's) ranking keeps the coordinates themselves.
+TEST(Ranking, AccumulatingCoordinatesAreRankedByTheirRatesOnChange) {
+  const Model coach = loadModel(std::string(CAMBER_SOURCE_DIR) + "/models/coach/coach.json");
+  auto names = [&](const std::vector<int>& ks) {
+    std::vector<std::string> out;
+    for (int k : ks) out.push_back(coach.coordName(k));
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  const AccumulatingCoordinates acc = accumulatingCoordinates(coach);
+  EXPECT_EQ(names(acc.position), (std::vector<std::string>{"chassis.x", "chassis.y"}));
+  EXPECT_EQ(names(acc.spin), (std::vector<std::string>{"spin_fl.angle", "spin_fr.angle", "spin_rl.angle", "spin_rr.angle"}));
+  EXPECT_EQ(coach.coordName(acc.heading), "chassis.yaw");
+  const AccumulatingCoordinates none =
+      accumulatingCoordinates(loadModel(std::string(CAMBER_SOURCE_DIR) + "/models/benchmarks/a01-pendulum.json"));
+  EXPECT_TRUE(none.position.empty() && none.spin.empty() && none.heading < 0);
+
+  SensitivityResult r;
+  r.params = {0, 1, 2};
+  r.names = {"q.chassis.y", "qd.chassis.y", "q.chassis.z", "q.spin_fl.angle", "qd.spin_fl.angle", "q.chassis.yaw",
+             "qd.chassis.yaw"};
+  r.units = {"m", "m/s", "m", "rad", "rad/s", "rad", "rad/s"};
+  Channel t{"t", "s", {}};
+  r.values.assign(3, std::vector<std::vector<double>>(r.names.size()));
+  for (int k = 0; k <= 20; ++k) {
+    const double tk = 0.3 * k;
+    t.values.push_back(tk);
+    // p0: a path offset growing like t² (its ground rate like t) and a ride height change;
+    // p1: a spin angle and its rate growing; p2: a heading growing like t²,
+    // its rate like t.
+    const double row0[] = {10 * tk * tk, 20 * tk, 0.01 * tk, 0.0, 0.0, 0.0, 0.0};
+    const double row1[] = {0.0, 0.0, 1e-3 * tk, 5 * tk, 5.0 + tk, 0.0, 0.0};
+    const double row2[] = {0.0, 0.0, 0.0, 0.0, 0.0, 3 * tk * tk, 6 * tk};
+    for (size_t c = 0; c < r.names.size(); ++c) {
+      r.values[0][c].push_back(row0[c]);
+      r.values[1][c].push_back(row1[c]);
+      r.values[2][c].push_back(row2[c]);
+    }
+  }
+  r.simulation.channels = {t};
+  RankOptions o;
+  o.measure = RankMeasure::Change;
+  const auto rank = rankParameters(coach, r, o);
+  ASSERT_EQ(rank.size(), 3u);
+  for (const RankEntry& e : rank) {
+    if (e.param == 0) {
+      EXPECT_EQ(e.coordinate, "q.chassis.z");  // neither the ground position nor its rate
+      EXPECT_NEAR(e.raw, 0.06, 1e-12);
+    }
+    if (e.param == 1) {
+      EXPECT_EQ(e.coordinate, "q.chassis.z");  // neither the spin angle nor its rate
+      EXPECT_NEAR(e.raw, 6e-3, 1e-12);
+    }
+    if (e.param == 2) {
+      EXPECT_EQ(e.coordinate, "qd.chassis.yaw");  // the yaw rate, not the heading
+      EXPECT_EQ(e.channel_unit, "rad/s");
+      EXPECT_NEAR(e.raw, 36.0, 1e-9);
+    }
+  }
+  o.measure = RankMeasure::Raw;
+  for (const RankEntry& e : rankParameters(coach, r, o)) {
+    if (e.param == 0) {
+      EXPECT_EQ(e.coordinate, "q.chassis.y");  // the paper's ranking is unchanged
+    }
+  }
+  // Channels named explicitly are ranked as named.
+  o.measure = RankMeasure::Change;
+  o.channels = {"q.chassis.y"};
+  EXPECT_EQ(rankParameters(coach, r, o).front().coordinate, "q.chassis.y");
 }
 
 }  // namespace

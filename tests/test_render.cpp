@@ -10,6 +10,7 @@
 
 #include "engine/core/errors.hpp"
 #include "engine/io/model_loader.hpp"
+#include "engine/maneuvers/iso3888.hpp"
 #include "engine/maneuvers/maneuver.hpp"
 #include "engine/render/camera.hpp"
 #include "engine/render/offscreen/offscreen.hpp"
@@ -141,6 +142,44 @@ TEST(RenderScene, CoachRolesWheelsAndBumps) {
   for (const Vertex& v : s.road.vertices) zmax = std::max(zmax, static_cast<double>(v.position[2]));
   EXPECT_NEAR(zmax, 0.05, 1e-3);  // the bumps' crests are in the road mesh
   EXPECT_NEAR(1.0 / s.force_scale, 20000.0, 1e-6);  // 1 m = 20 kN for the 17 t coach
+}
+
+// A lane change's cones stand on the edges of its gated lanes, at both ends of each lane and at
+// most 5 m apart; other maneuvers have none.
+TEST(RenderScene, LaneChangeConesStandOnTheLaneEdges) {
+  auto isCone = [](const Vertex& v) {
+    return v.color[0] == colors::kCone.r && v.color[1] == colors::kCone.g && v.color[2] == colors::kCone.b;
+  };
+  const Maneuver man = loadManeuver(kSource + "/models/maneuvers/double-lane-change.json");
+  const Model m = applyManeuver(loadModel(kCoach), man);
+  const Scene s = buildScene(m);
+  std::vector<Eigen::Vector2d> expected;
+  for (const LaneGate& g : laneGates(man.path, man.vehicle_width)) {
+    const int n = static_cast<int>(std::ceil((g.x1 - g.x0) / 5.0 - 1e-9));
+    EXPECT_LE((g.x1 - g.x0) / n, 5.0 + 1e-9);
+    for (int i = 0; i <= n; ++i)
+      for (double side : {-1.0, 1.0}) expected.emplace_back(g.x0 + (g.x1 - g.x0) * i / n, g.yc + side * 0.5 * g.width);
+  }
+  EXPECT_EQ(expected.size(), 28u);  // 15 m, 25 m and 15 m lanes: 4 + 6 + 4 cones per edge
+  std::vector<int> near(expected.size(), 0);
+  size_t cone_vertices = 0;
+  for (const Vertex& v : s.road.vertices) {
+    if (!isCone(v)) continue;
+    ++cone_vertices;
+    size_t best = 0;
+    for (size_t k = 1; k < expected.size(); ++k)
+      if ((Eigen::Vector2d(v.position[0], v.position[1]) - expected[k]).norm() <
+          (Eigen::Vector2d(v.position[0], v.position[1]) - expected[best]).norm())
+        best = k;
+    EXPECT_LT((Eigen::Vector2d(v.position[0], v.position[1]) - expected[best]).norm(), 0.26) << "a cone vertex off every cone site";
+    EXPECT_GE(v.position[2], -1e-6f);
+    EXPECT_LE(v.position[2], 0.5f + 1e-6f);
+    ++near[best];
+  }
+  EXPECT_GT(cone_vertices, 0u);
+  for (size_t k = 0; k < expected.size(); ++k) EXPECT_GT(near[k], 0) << "no cone at " << expected[k].transpose();
+  const Scene plain = buildScene(applyManeuver(loadModel(kCoach), loadManeuver(kStepSteer)));
+  EXPECT_TRUE(std::none_of(plain.road.vertices.begin(), plain.road.vertices.end(), isCone));
 }
 
 // A random road (ISO 8608) is drawn where the wheels run: inside the tracks' band the mesh is the

@@ -91,12 +91,21 @@ Maneuver parseManeuver(const nlohmann::json& doc, const std::string& path, const
     m.vehicle_front = p["vehicle_front"].positive();
     m.vehicle_rear = p["vehicle_rear"].positive();
     const JsonIn dj = j["driver"];
-    dj.allowKeys({"preview_time", "gain", "actuator_frequency", "actuator_damping", "eye_x", "description"});
+    dj.allowKeys({"preview_time", "gain", "near_preview_time", "near_gain", "actuator_frequency", "actuator_damping",
+                  "eye_x", "description"});
     m.driver_preview_time = dj["preview_time"].positive();
     m.driver_gain = dj["gain"].positive();
     if (dj.has("actuator_frequency")) m.driver_frequency = dj["actuator_frequency"].positive();
     if (dj.has("actuator_damping")) m.driver_damping = dj["actuator_damping"].positive();
     if (dj.has("eye_x")) m.driver_eye_x = dj["eye_x"].number();
+    if (dj.has("near_preview_time") || dj.has("near_gain")) {
+      // A two-point driver: both keys, the near point nearer than the far one.
+      m.driver_near_preview_time = dj["near_preview_time"].positive();
+      m.driver_near_gain = dj["near_gain"].positive();
+      if (!(m.driver_near_preview_time < m.driver_preview_time))
+        dj["near_preview_time"].fail("expected a near preview time [s] shorter than preview_time (" +
+                                     formatNumber(m.driver_preview_time) + " s)");
+    }
     const double end = m.path.x0 + m.path.l1 + m.path.l2 + m.path.l3 + m.path.l4 + m.path.l5;
     if (m.speed * m.t_end < end - m.path.x0)
       j["t_end"].fail("the run covers " + formatNumber(m.speed * m.t_end) + " m at " + formatNumber(m.speed) +
@@ -198,6 +207,9 @@ Model applyManeuver(const Model& vehicle, const Maneuver& man) {
     f->preview = man.speed * man.driver_preview_time;
     f->gain = man.driver_gain / m.vehicle.steering_ratio;
     f->eye_x = man.driver_eye_x;
+    f->near_preview = man.speed * man.driver_near_preview_time;
+    f->near_gain = man.driver_near_gain / m.vehicle.steering_ratio;
+    f->vehicle_width = man.vehicle_width;
     f->wn = 2.0 * M_PI * man.driver_frequency;
     f->zeta = man.driver_damping;
     f->cx = free->coords[0];

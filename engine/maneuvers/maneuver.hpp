@@ -31,6 +31,8 @@ struct Maneuver {
   // front and rear ends ahead of and behind its centre of mass) [m].
   LanePath path;
   double driver_preview_time = 1.0, driver_gain = 1.0, driver_frequency = 2.0, driver_damping = 0.7, driver_eye_x = 0.0;
+  // A two-point driver's near point (near_gain 0: single point).
+  double driver_near_preview_time = 0.0, driver_near_gain = 0.0;
   double vehicle_width = 2.5, vehicle_front = 6.0, vehicle_rear = 6.0;
   Road road;
   // "tires": {"relaxation": true|false}: first-order tire relaxation on every tire of the vehicle

@@ -140,6 +140,9 @@ struct Constraint {
 //   e = cos ψ (y_ref(P_x) − P_y): the path's lateral offset at the preview point P, `preview`
 //   metres ahead of the driver's point (x = eye_x on the bodywork's centre line) along the
 //   heading ψ. The bodywork's pose is read from its free joint (x, y, yaw coordinates).
+// A two-point driver adds a near point: δ_cmd = gain · e + near_gain · e_n, e_n the same offset
+// at `near_preview` metres ahead of the driver's point (the far point anticipates the path, the
+// near one holds the vehicle on it).
 struct LanePath {
   // y_ref(x): 0 before x0, up to `offset` over [x0 + l1, x0 + l1 + l2] (quintic smoothstep), held
   // over l3, back to 0 over l4, 0 after (the centre line of the ISO 3888-1 lanes).
@@ -149,6 +152,9 @@ struct PathFollower {
   LanePath path;
   double preview = 15.0;   // [m] preview distance (speed × preview time)
   double gain = 0.05;      // [rad of actuator per m of lateral error]
+  double near_preview = 0.0;  // [m] the near point's preview distance
+  double near_gain = 0.0;     // [rad of actuator per m] its gain (0: a single-point driver)
+  double vehicle_width = 0.0;  // [m] the width the course's cone lanes are laid out for (drawn)
   double eye_x = 0.0;      // [m] the driver's point, reference x on the bodywork
   double wn = 12.6, zeta = 0.7;  // actuator natural frequency [rad/s] and damping ratio
   int cx = -1, cy = -1, cyaw = -1;  // the bodywork free joint's x, y, yaw coordinates

@@ -299,10 +299,14 @@ void setDriven(Data<S>& d, double t) {
       const S delta = d.xc(s), rate = d.xc(s + 1), psi = d.z(f.cyaw);
       const S c = cos(psi), sn = sin(psi);
       const double arm = f.eye_x - f.joint_point.x();
-      const S px = S(d.z(f.cx) + f.joint_point.x() + c * (arm + f.preview));
-      const S py = S(d.z(f.cy) + f.joint_point.y() + sn * (arm + f.preview));
-      const PathValue<S> ref = laneOffset(f.path, px);
-      const S cmd = S(f.gain * c * (ref.y - py));
+      // The path's lateral offset across the heading at `ahead` metres ahead of the driver's point.
+      auto offset = [&](double ahead) {
+        const S px = S(d.z(f.cx) + f.joint_point.x() + c * (arm + ahead));
+        const S py = S(d.z(f.cy) + f.joint_point.y() + sn * (arm + ahead));
+        return S(c * (laneOffset(f.path, px).y - py));
+      };
+      S cmd = S(f.gain * offset(f.preview));
+      if (f.near_gain != 0.0) cmd = S(cmd + f.near_gain * offset(f.near_preview));
       const S acc = S(f.wn * f.wn * (cmd - delta) - 2.0 * f.zeta * f.wn * rate);
       d.z(k) = delta;
       d.zd(k) = rate;

@@ -281,6 +281,38 @@ Mesh wheelMesh(double radius, double width, double rim_radius, Rgb tyre, Rgb gro
   return m;
 }
 
+Mesh trafficConeMesh(double radius, double height, Rgb body, Rgb band, int segments) {
+  Mesh m;
+  if (!(radius > 0) || !(height > 0)) return m;
+  const double plate = 0.04 * height, side = 1.2 * radius;
+  m.append(boxMesh(Eigen::Vector3d(2 * side, 2 * side, plate), body),
+           Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.5 * plate)));
+  // The frustum in three rings: body, band (from 0.45 to 0.65 of the height), body.
+  const double top = 0.25 * radius, h = height - plate, slope = (radius - top) / h;
+  const double cut[4] = {0.0, 0.45, 0.65, 1.0};
+  for (int r = 0; r < 3; ++r) {
+    const double z0 = plate + cut[r] * h, z1 = plate + cut[r + 1] * h;
+    const double r0 = radius - slope * (z0 - plate), r1 = radius - slope * (z1 - plate);
+    const Rgb c = r == 1 ? band : body;
+    for (int i = 0; i < segments; ++i) {
+      const double t0 = 2 * kPi * i / segments, t1 = 2 * kPi * (i + 1) / segments;
+      const std::uint32_t a = m.addVertex(revolve(r0, z0, t0), revolveNormal(1, slope, t0), c);
+      const std::uint32_t b = m.addVertex(revolve(r0, z0, t1), revolveNormal(1, slope, t1), c);
+      const std::uint32_t d = m.addVertex(revolve(r1, z1, t1), revolveNormal(1, slope, t1), c);
+      const std::uint32_t e = m.addVertex(revolve(r1, z1, t0), revolveNormal(1, slope, t0), c);
+      m.addTriangle(a, b, d);
+      m.addTriangle(a, d, e);
+    }
+  }
+  const std::uint32_t centre = m.addVertex(Eigen::Vector3d(0, 0, height), Eigen::Vector3d::UnitZ(), body);
+  for (int i = 0; i < segments; ++i) {
+    const double t0 = 2 * kPi * i / segments, t1 = 2 * kPi * (i + 1) / segments;
+    m.addTriangle(centre, m.addVertex(revolve(top, height, t0), Eigen::Vector3d::UnitZ(), body),
+                  m.addVertex(revolve(top, height, t1), Eigen::Vector3d::UnitZ(), body));
+  }
+  return m;
+}
+
 Mesh arrowMesh(const Eigen::Vector3d& from, const Eigen::Vector3d& vector, double radius, Rgb c) {
   Mesh m;
   const double L = vector.norm();

@@ -63,6 +63,10 @@ Mesh sphereMesh(double radius, Rgb c, int slices = 28, int stacks = 16);
 // both sides with hand holes. `width` is the section width along z.
 Mesh wheelMesh(double radius, double width, double rim_radius, Rgb tyre, Rgb groove, Rgb rim, Rgb holes,
                int segments = 72);
+// A traffic cone standing on z = 0 along +z: a square base plate of side 2.4 `radius`, then a
+// frustum from `radius` to a quarter of it at `height`, `body` coloured with a `band` ring at
+// half height.
+Mesh trafficConeMesh(double radius, double height, Rgb body, Rgb band, int segments = 16);
 // An arrow from `from` along `vector` (its full length): shaft of radius `radius`, cone head.
 Mesh arrowMesh(const Eigen::Vector3d& from, const Eigen::Vector3d& vector, double radius, Rgb c);
 

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "engine/core/errors.hpp"
+#include "engine/maneuvers/iso3888.hpp"
 #include "engine/multibody/partition.hpp"
 #include "engine/multibody/semi_recursive.hpp"
 #include "engine/tires/contact.hpp"
@@ -321,6 +322,22 @@ Scene buildScene(const Model& m, const SimulationResult* run) {
         s.grid.add(Eigen::Vector3d(x, cross[i], drawnHeight(m.road, x, cross[i]) + lift),
                    Eigen::Vector3d(x, cross[i + 1], drawnHeight(m.road, x, cross[i + 1]) + lift),
                    major ? colors::kGridMajor : colors::kGrid);
+    }
+    // A lane change's course: the cone lanes of its gated sections (ISO 3888-1, laneGates), a
+    // cone at both ends of each lane edge and at most 5 m apart between them.
+    for (const Driver& dr : m.drivers) {
+      if (!dr.follower || !(dr.follower->vehicle_width > 0)) continue;
+      const Mesh cone = trafficConeMesh(0.15, 0.5, colors::kCone, colors::kConeBand);
+      for (const LaneGate& g : laneGates(dr.follower->path, dr.follower->vehicle_width)) {
+        const int n = std::max(1, static_cast<int>(std::ceil((g.x1 - g.x0) / 5.0 - 1e-9)));
+        for (int i = 0; i <= n; ++i) {
+          const double x = g.x0 + (g.x1 - g.x0) * i / n;
+          for (double side : {-1.0, 1.0}) {
+            const double y = g.yc + side * 0.5 * g.width;
+            s.road.append(cone, Eigen::Isometry3d(Eigen::Translation3d(x, y, drawnHeight(m.road, x, y))));
+          }
+        }
+      }
     }
     // Tire force arrows: the static load per tire about twice the wheel radius
     double mass = 0;

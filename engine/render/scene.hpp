@@ -14,7 +14,8 @@
 //     axis, UNLOADED_RADIUS, WIDTH and RIM_RADIUS (the body's cylinder shape then is not drawn:
 //     dual tires on one wheel body are two wheels);
 //   - vehicles (a model with tires): the road z = h(x, y) (flat plus the speed bumps, painted),
-//     over the area of the run and well beyond, and a 1 m grid on it (5 m lines stronger);
+//     over the area of the run and well beyond, and a 1 m grid on it (5 m lines stronger); a
+//     lane change's cones along the edges of its gated lanes (engine/maneuvers/iso3888.hpp);
 //     other models: a grid on the plane below the mechanism, perpendicular to gravity.
 // Roles: Bodywork (the vehicle block's bodywork and every body with a box at least a quarter of
 // its volume), Wheel (bodies that carry a tire), Suspension (every other body of a vehicle),
@@ -51,6 +52,8 @@ inline constexpr Rgb kBump{0.92f, 0.74f, 0.10f};
 inline constexpr Rgb kGrid{0.55f, 0.55f, 0.58f};
 inline constexpr Rgb kGridMajor{0.72f, 0.72f, 0.75f};
 inline constexpr Rgb kForce{0.93f, 0.16f, 0.78f};
+inline constexpr Rgb kCone{0.95f, 0.36f, 0.05f};      // a lane change's cones
+inline constexpr Rgb kConeBand{0.93f, 0.93f, 0.93f};  // their reflective band
 Rgb part(int index);  // the palette of Part bodies
 }  // namespace colors
 

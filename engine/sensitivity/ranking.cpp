@@ -48,13 +48,56 @@ std::vector<size_t> matchingChannels(const std::vector<std::string>& patterns, c
   return out;
 }
 
+AccumulatingCoordinates accumulatingCoordinates(const Model& m) {
+  AccumulatingCoordinates out;
+  if (m.vehicle.bodywork < 0) return out;
+  for (const Joint& jt : m.joints) {
+    if (jt.cut) continue;
+    if (jt.type == JointType::Free && jt.child == m.vehicle.bodywork && jt.parent < 0 && jt.frame.isIdentity(1e-12) &&
+        jt.coords.size() == 6) {
+      out.position.insert(out.position.end(), {jt.coords[0], jt.coords[1]});  // ground x, y
+      out.heading = jt.coords[3];
+      continue;
+    }
+    if (jt.type != JointType::Revolute || jt.coords.size() != 1) continue;
+    for (const ForceElement& e : m.forces)
+      if (e.kind == ForceElement::Kind::Tire && e.body_a == jt.child) {
+        out.spin.push_back(jt.coords[0]);
+        break;
+      }
+  }
+  std::sort(out.position.begin(), out.position.end());
+  std::sort(out.spin.begin(), out.spin.end());
+  return out;
+}
+
 std::vector<RankEntry> rankParameters(const Model& m, const SensitivityResult& r, const RankOptions& o) {
   const auto& t = r.simulation.find("t")->values;
   const std::vector<std::string> patterns = o.channels.empty() ? std::vector<std::string>{"q.*"} : o.channels;
   const bool change = o.measure == RankMeasure::Change;
   // The channels to rank on, each with its own scale.
   std::string pat;
-  const std::vector<size_t> cols = matchingChannels(patterns, r.names, pat);
+  std::vector<size_t> cols = matchingChannels(patterns, r.names, pat);
+  if (change && o.channels.empty()) {
+    // The paper's coordinates by their change from t = 0: the heading by its rate, the ground
+    // position and the wheels' spin angles left out.
+    const AccumulatingCoordinates acc = accumulatingCoordinates(m);
+    auto index = [&](const std::string& name) {
+      const auto it = std::find(r.names.begin(), r.names.end(), name);
+      return it == r.names.end() ? r.names.size() : static_cast<size_t>(it - r.names.begin());
+    };
+    if (acc.heading >= 0) {
+      const size_t a = index("q." + m.coordName(acc.heading)), b = index("qd." + m.coordName(acc.heading));
+      for (size_t& c : cols)
+        if (c == a && b < r.names.size()) c = b;
+    }
+    std::vector<int> out = acc.position;
+    out.insert(out.end(), acc.spin.begin(), acc.spin.end());
+    for (int k : out) {
+      const size_t a = index("q." + m.coordName(k));
+      cols.erase(std::remove(cols.begin(), cols.end(), a), cols.end());
+    }
+  }
   if (!pat.empty())
     throw InputError(o.source_file, o.source_where,
                      "\"" + pat + "\" matches no sensitivity channel of this run (channels are q.*, qd.*, qdd.*, pos.*, "

@@ -9,7 +9,8 @@
 // that match chosen names or patterns (`vehicle.cg.ay`, `point.driver_seat.az`, `tire.*.fz`). With
 // RankMeasure::Change the quantity is the change from the start, d(y(t) - y(0)) / d b̃, which
 // leaves out what the parameter does to the static configuration (a spring's free length moves
-// the ride height at t = 0) and ranks what it does to the response.
+// the ride height at t = 0) and ranks what it does to the response; there the coordinates a run
+// accumulates are left out, the heading ranked by its rate (accumulatingCoordinates).
 #include <string>
 #include <vector>
 
@@ -50,6 +51,21 @@ bool channelMatches(const std::string& pattern, const std::string& name);
 // the first pattern that matches none (empty when every one matches).
 std::vector<size_t> matchingChannels(const std::vector<std::string>& patterns, const std::vector<std::string>& names,
                                      std::string& unmatched);
+
+// The coordinates a vehicle's run accumulates without bound: the bodywork's ground x, y
+// (`position`) and heading (from its free joint to ground in ground axes) and the spin angle of
+// every body that carries a tire (`spin`, its revolute joint). Their change from t = 0 grows
+// with the run's length (a path offset like t², a spin angle like t), so the coordinate ranking
+// by change (RankMeasure::Change with the default channels) ranks the heading by its rate (the
+// yaw rate, qd.<joint>.yaw) and leaves the ground position and the spin angles out: the ground
+// rates still turn with the heading, and a wheel's spin rate is the forward speed over the
+// rolling radius (the vehicle.cg.* and tire.* channels carry what they would show, in vehicle
+// and tire axes). Sorted; empty for a model without a vehicle block.
+struct AccumulatingCoordinates {
+  std::vector<int> position, spin;
+  int heading = -1;
+};
+AccumulatingCoordinates accumulatingCoordinates(const Model& m);
 
 // One entry per parameter of the run, sorted by `normalised`, largest first. InputError (at
 // o.source_file, o.source_where) when a name or pattern matches no sensitivity channel of the run.

@@ -1,8 +1,9 @@
 // camber kinematics MODEL.json --coordinate JOINT.COORD --range FROM:TO --tire NAME [--points N]
-//   [--out FILE.csv] [--params hp_* [--derivatives-out FILE.csv]]
+//   [--out FILE.csv] [--params hp_* [--derivatives-out FILE.csv] [--curve-derivatives-out FILE.csv]]
 // Suspension kinematic curves over wheel travel (engine/kinematics/suspension.hpp): bump steer,
 // camber gain, half-track change, roll-centre height, kingpin inclination, caster and offset;
-// with --params, their exact derivatives at the design position with respect to hardpoints.
+// with --params, their exact derivatives with respect to hardpoints at the design position and
+// along the curve at fixed travel.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -62,12 +63,41 @@ void printDerivatives(const Model& m, const KinematicsResult& r, const std::stri
   std::printf("wrote %s and its .units.json\n", csv.c_str());
 }
 
+// The derivatives along the curve at fixed travel: a row per parameter and sweep point.
+void writeCurveDerivatives(const Model& m, const KinematicsResult& r, const std::string& csv) {
+  const std::vector<std::string> names = {"parameter", "q", "travel", "dq", "steer", "camber", "half_track", "contact_x",
+                                          "roll_centre", "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster",
+                                          "kingpin_offset"};
+  const std::string per = "/(parameter unit)";
+  const std::vector<std::string> units = {"", r.coordinate_unit, "m", r.coordinate_unit + per, "rad" + per, "rad" + per,
+                                          "m" + per, "m" + per, "m" + per, "rad/m" + per, "rad/m" + per, "rad" + per,
+                                          "rad" + per, "m" + per};
+  writeFileAtomically(csv, [&](std::ostream& os) {
+    for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
+    os << "\n";
+    for (size_t j = 0; j < r.params.size(); ++j)
+      for (size_t i = 0; i < r.points.size(); ++i) {
+        const KinematicsPoint& p = r.points[i];
+        const KinematicsPoint& d = r.curve_derivatives[j][i];
+        std::string row = m.parameters[static_cast<size_t>(r.params[j])].name;
+        for (double v : {p.q, p.travel, d.q, d.steer, d.camber, d.half_track, d.contact_x, d.roll_centre, d.dsteer_dtravel,
+                         d.dcamber_dtravel, d.kingpin, d.caster, d.kingpin_offset}) {
+          row += ',';
+          appendCsvNumber(row, v + 0.0, 10);  // + 0.0: no "-0" where a derivative vanishes
+        }
+        os << row << "\n";
+      }
+  });
+  writeUnitsSidecar(csv, names, units);
+  std::printf("wrote %s (the characteristics' derivatives along the curve, travel held) and its .units.json\n", csv.c_str());
+}
+
 }  // namespace
 
 void registerKinematics(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "kinematics", "Suspension kinematics over wheel travel: bump steer, camber gain, track change, roll centre, kingpin");
-  static std::string file, coordinate, range, tire, out, params, derivatives_out;
+  static std::string file, coordinate, range, tire, out, params, derivatives_out, curve_out;
   static int points = 21;
   static std::vector<std::string> sets;
   cmd->add_option("model", file, "Vehicle model file (JSON)")->required()->check(CLI::ExistingFile);
@@ -83,6 +113,9 @@ void registerKinematics(CLI::App& app) {
                   "Also the characteristics' exact derivatives at the design position with respect to these parameters: "
                   "comma-separated names or patterns with '*' (hp_*: the coach's front hardpoints)");
   cmd->add_option("--derivatives-out", derivatives_out, "With --params: write the derivatives as CSV (a .units.json beside it)");
+  cmd->add_option("--curve-derivatives-out", curve_out,
+                  "With --params: write the derivatives along the curve, at each point's travel held fixed, as CSV "
+                  "(a row per parameter and point; a .units.json beside it)");
   cmd->callback([] {
     KinematicsOptions o;
     o.coordinate = coordinate;
@@ -105,6 +138,10 @@ void registerKinematics(CLI::App& app) {
       throw InputError("", "--derivatives-out", "give --params: the parameters to differentiate with respect to");
     if (!derivatives_out.empty() && (derivatives_out.size() < 4 || derivatives_out.substr(derivatives_out.size() - 4) != ".csv"))
       throw InputError(derivatives_out, "--derivatives-out", "the derivatives are written as CSV: give a file ending in .csv");
+    if (!curve_out.empty() && params.empty())
+      throw InputError("", "--curve-derivatives-out", "give --params: the parameters to differentiate with respect to");
+    if (!curve_out.empty() && (curve_out.size() < 4 || curve_out.substr(curve_out.size() - 4) != ".csv"))
+      throw InputError(curve_out, "--curve-derivatives-out", "the derivatives are written as CSV: give a file ending in .csv");
     const Model m = loadModel(file, parseSets(sets));
     if (!params.empty()) o.params = selectParameters(m, splitCommaList(params));
     const KinematicsResult r = suspensionKinematics(m, o);
@@ -123,6 +160,7 @@ void registerKinematics(CLI::App& app) {
     std::printf("  (toe: steer angle relative to the bodywork, positive left; camber positive with the top outwards; RC: "
                 "roll-centre height above the contact point; bump steer and camber gain per metre of travel)\n");
     if (!r.params.empty()) printDerivatives(m, r, derivatives_out);
+    if (!curve_out.empty()) writeCurveDerivatives(m, r, curve_out);
     if (out.empty()) return;
     const std::vector<std::string> names = {"q", "travel", "steer", "camber", "half_track", "contact_x", "roll_centre",
                                             "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster", "kingpin_offset"};

@@ -120,6 +120,13 @@ std::vector<Case> catalogue() {
   const std::string sens = "sensitivity " + kPendulum + " --maneuver " + kSteer + " ";
   std::vector<Case> c = {
       // --- command lines -----------------------------------------------------------------------
+      cliCase("curve derivatives without params",
+              "kinematics " + kCoach + " --coordinate lower_arm_fl.angle --range -0.1:0.1 --tire fl --curve-derivatives-out c.csv",
+              2, {"--curve-derivatives-out", "--params"}),
+      cliCase("curve derivatives not csv",
+              "kinematics " + kCoach + " --coordinate lower_arm_fl.angle --range -0.1:0.1 --tire fl --params hp_la_z "
+              "--curve-derivatives-out c.txt",
+              2, {"--curve-derivatives-out", ".csv"}),
       cliCase("t-end nan", sim + "--t-end nan --dt-out 0.01", 2, {"--t-end", "finite positive", "nan"}),
       cliCase("t-end negative", sim + "--t-end -1 --dt-out 0.01", 2, {"--t-end", "finite positive"}),
       cliCase("t-end inf", sim + "--t-end inf --dt-out 0.01", 2, {"--t-end", "finite positive"}),

@@ -323,5 +323,71 @@ TEST(Hardpoints, KinematicsDerivativesMatchFiniteDifferences) {
   EXPECT_NEAR(kp.derivatives[0].kingpin, uz / (uy * uy + uz * uz), 1e-12);
 }
 
+// Along the curve, at fixed travel: the exact derivatives against central differences of models
+// loaded with the hardpoint moved, each perturbed curve interpolated (quadratic in travel,
+// through three points 2 mrad apart) at the unperturbed point's travel; and at the design
+// position they are the design-position derivatives.
+TEST(Hardpoints, KinematicsCurveDerivativesAtFixedTravelMatchFiniteDifferences) {
+  const std::vector<std::string> names = {"hp_tro_z", "hp_la_z", "hp_lbj_y"};
+  auto sweep = [](const std::map<std::string, double>& set, const std::vector<std::string>& params, double from,
+                  double to, int points) {
+    const Model m = loadModel(coachFile(), set);
+    KinematicsOptions o;
+    o.coordinate = "lower_arm_fl.angle";
+    o.tire = "fl";
+    o.from = from;
+    o.to = to;
+    o.points = points;
+    if (!params.empty()) o.params = selectParameters(m, params);
+    return suspensionKinematics(m, o);
+  };
+  const KinematicsResult ad = sweep({}, names, -0.1, 0.1, 5);  // q = -0.1, -0.05, 0, 0.05, 0.1 rad
+  ASSERT_EQ(ad.curve_derivatives.size(), names.size());
+  const Model m = loadModel(coachFile());
+  const double h = 1e-5, delta = 2e-3;  // [m], [rad]
+  // The characteristics of a sweep point as an array, and their quadratic interpolation in travel.
+  auto fields = [](const KinematicsPoint& p) {
+    return std::array<double, 8>{p.q, p.steer, p.camber, p.half_track, p.roll_centre, p.dsteer_dtravel, p.dcamber_dtravel,
+                                 p.kingpin_offset};
+  };
+  const char* what[] = {"q", "toe", "camber", "half track", "roll centre", "bump steer", "camber gain", "kingpin offset"};
+  auto atTravel = [&](const KinematicsResult& r, double t) {
+    std::array<double, 8> out{};
+    const double t0 = r.points[0].travel, t1 = r.points[1].travel, t2 = r.points[2].travel;
+    const double l0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2)), l1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2)),
+                 l2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1));
+    for (size_t f = 0; f < out.size(); ++f)
+      out[f] = l0 * fields(r.points[0])[f] + l1 * fields(r.points[1])[f] + l2 * fields(r.points[2])[f];
+    return out;
+  };
+  for (size_t j = 0; j < names.size(); ++j) {
+    const double b = m.parameters[static_cast<size_t>(m.findParameter(names[j]))].value;
+    ASSERT_EQ(ad.curve_derivatives[j].size(), ad.points.size());
+    for (size_t i = 0; i < ad.points.size(); ++i) {
+      const KinematicsPoint& d = ad.curve_derivatives[j][i];
+      EXPECT_NEAR(d.travel, 0.0, 1e-12) << "the travel is held";
+      const double q = ad.points[i].q, t = ad.points[i].travel;
+      if (q == 0.0) {
+        // The design position: the same derivatives as at the design position, and no shift.
+        EXPECT_NEAR(d.q, 0.0, 1e-12);
+        EXPECT_NEAR(d.dsteer_dtravel, ad.derivatives[j].dsteer_dtravel, 1e-12 * (1 + std::abs(d.dsteer_dtravel)));
+        EXPECT_NEAR(d.roll_centre, ad.derivatives[j].roll_centre, 1e-12 * (1 + std::abs(d.roll_centre)));
+        continue;
+      }
+      const auto plus = atTravel(sweep({{names[j], b + h}}, {}, q - delta, q + delta, 3), t);
+      const auto minus = atTravel(sweep({{names[j], b - h}}, {}, q - delta, q + delta, 3), t);
+      const auto a = fields(d);
+      for (size_t f = 0; f < a.size(); ++f) {
+        const double fd = (plus[f] - minus[f]) / (2 * h);
+        EXPECT_NEAR(a[f], fd, 2e-5 * std::abs(fd) + 2e-6) << what[f] << " d/d" << names[j] << " at q = " << q;
+      }
+    }
+  }
+  // Lowering the lower arm's inner pivot (hp_la_z) moves the roll centre at every travel, and the
+  // outer track-rod ball's height (hp_tro_z) moves the toe curve more the further from design.
+  for (const KinematicsPoint& d : ad.curve_derivatives[1]) EXPECT_GT(std::abs(d.roll_centre), 1.0);
+  EXPECT_GT(std::abs(ad.curve_derivatives[0].front().steer), std::abs(ad.curve_derivatives[0][1].steer));
+}
+
 }  // namespace
 }  // namespace camber

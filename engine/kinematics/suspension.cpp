@@ -64,6 +64,7 @@ struct Sweep {
 template <class S>
 struct PointValues {
   S travel_abs, steer, camber, half_track, contact_x, roll_centre, dsteer, dcamber, kingpin, caster, offset;
+  S dtravel;  // the travel's rate per unit rate of the swept coordinate
 };
 
 // The characteristics at the current configuration (positions and rates solved). travel_abs:
@@ -84,6 +85,7 @@ PointValues<S> measure(const Data<S>& d, const Sweep& w) {
   pt.half_track = S(side * s.p.y());
   pt.contact_x = s.p.x();
   const S dtravel = s.dc.z();
+  pt.dtravel = dtravel;
   const S dsteer = (-s.da.x() * ay + ax * s.da.y()) / (ax * ax + ay * ay);
   const S dcamber = -side * s.da.z() / S(sqrt(S(1.0 - az * az)));
   pt.dsteer = value(dtravel) != 0 ? S(dsteer / dtravel) : S(kNaN);
@@ -201,6 +203,8 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
   rates();
   const double travel_ref = measure(d, w).travel_abs;
 
+  std::vector<Eigen::VectorXd> z_points;  // each point's configuration (the AD passes start there)
+  std::vector<double> dtravel_dq;
   for (int i = 0; i < o.points; ++i) {
     const double q = o.from + (o.to - o.from) * i / (o.points - 1);
     d.z(k) = q;
@@ -211,7 +215,10 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
                                     out.coordinate_unit + ": " + e.what());
     }
     rates();
-    KinematicsPoint pt = asPoint(measure(d, w), [](double x) { return x; });
+    const PointValues<double> values = measure(d, w);
+    z_points.push_back(d.z);
+    dtravel_dq.push_back(values.dtravel);
+    KinematicsPoint pt = asPoint(values, [](double x) { return x; });
     pt.q = q;
     pt.travel -= travel_ref;
     out.points.push_back(pt);
@@ -242,6 +249,40 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
       // travel: of the absolute height (0, see above)
       out.derivatives.push_back(asPoint(v, [jj](const Fwd& x) { return x.derivatives()(jj); }));
       out.params.push_back(o.params[c0 + j]);
+      out.curve_derivatives.emplace_back();
+    }
+    // Along the curve at fixed travel: at each point, ∂travel/∂b with q held, then the swept
+    // coordinate carries dq/db = -(∂travel/∂b) / (∂travel/∂q) into a second pass.
+    for (size_t i = 0; i < z_points.size(); ++i) {
+      const double q = out.points[i].q;
+      auto pass = [&](const Fwd& zk) {
+        for (Eigen::Index c = 0; c < z_points[i].size(); ++c) f.z(c) = Fwd(z_points[i](c));
+        f.z(k) = zk;
+        try {
+          solvePosition(f, 0.0);
+        } catch (const NumericalError& e) {
+          throw NumericalError(0.0, "the loops cannot be closed at " + o.coordinate + " = " + formatNumber(q) + " " +
+                                        out.coordinate_unit + " for the derivatives: " + e.what());
+        }
+        f.zd.setZero();
+        f.zd(k) = Fwd(1.0);
+        solveVelocity(f);
+        return measure(f, w);
+      };
+      Fwd zk(q);
+      zk.derivatives().setZero();
+      const PointValues<Fwd> held = pass(zk);
+      if (!(dtravel_dq[i] != 0))
+        throw NumericalError(0.0, "the travel does not move with " + o.coordinate + " at " + formatNumber(q) + " " +
+                                      out.coordinate_unit + ": no derivative at fixed travel there");
+      zk.derivatives() = -held.travel_abs.derivatives() / dtravel_dq[i];
+      const PointValues<Fwd> at = pass(zk);
+      for (size_t j = 0; j < nc; ++j) {
+        const Eigen::Index jj = static_cast<Eigen::Index>(j);
+        KinematicsPoint pt = asPoint(at, [jj](const Fwd& x) { return x.derivatives()(jj); });
+        pt.q = zk.derivatives()(jj);  // pt.travel: 0 to rounding (the condition, linearised)
+        out.curve_derivatives[c0 + j].push_back(pt);
+      }
     }
   }
   return out;

@@ -33,9 +33,9 @@ struct KinematicsOptions {
   std::string tire;        // the tire whose wheel is reported
   double from = 0, to = 0; // the coordinate's range [its unit: rad or m]
   int points = 21;
-  // Parameters (hardpoints) to differentiate the characteristics at the design position with
-  // respect to (KinematicsResult::derivatives): exact, by forward AD through the position and
-  // velocity problems.
+  // Parameters (hardpoints) to differentiate the characteristics with respect to, at the design
+  // position (KinematicsResult::derivatives) and along the curve at fixed travel
+  // (curve_derivatives): exact, by forward AD through the position and velocity problems.
   std::vector<int> params;
 };
 
@@ -60,6 +60,13 @@ struct KinematicsResult {
   // are 0 there by construction), in the field's unit per the parameter's unit.
   std::vector<int> params;
   std::vector<KinematicsPoint> derivatives;
+  // And along the curve: curve_derivatives[j][i] holds d(characteristic)/d(parameter params[j])
+  // at the travel of points[i] held fixed (what moves a curve plotted over travel), field by
+  // field; its `q` is the swept coordinate's shift that keeps the travel, dq/db, and its
+  // `travel` 0 to rounding. Exact: forward AD through the position and velocity problems at q_i, then the
+  // implicit function theorem on travel(q, b) = travel_i, dq/db = -(∂travel/∂b) / (∂travel/∂q),
+  // and the characteristics in AD at q_i + dq/db δb.
+  std::vector<std::vector<KinematicsPoint>> curve_derivatives;
 };
 
 // InputError when the model has no vehicle block, the coordinate or tire is unknown, or the

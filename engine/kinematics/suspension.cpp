@@ -234,16 +234,23 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
     f.part = d.part;
     for (size_t j = 0; j < nc; ++j) f.params[static_cast<size_t>(o.params[c0 + j])].derivatives()(static_cast<Eigen::Index>(j)) = 1.0;
     resolveConstants(f);
-    for (Eigen::Index c = 0; c < z_ref.size(); ++c) f.z(c) = Fwd(z_ref(c));
-    try {
-      solvePosition(f, 0.0);
-    } catch (const NumericalError& e) {
-      throw NumericalError(0.0, std::string("the loops cannot be closed at the design position for the derivatives: ") + e.what());
-    }
-    f.zd.setZero();
-    f.zd(k) = Fwd(1.0);
-    solveVelocity(f);
-    const PointValues<Fwd> v = measure(f, w);
+    // The characteristics in AD from a configuration z (its swept coordinate replaced by zk).
+    auto pass = [&](const Eigen::VectorXd& z, const Fwd& zk, const std::string& where) {
+      for (Eigen::Index c = 0; c < z.size(); ++c) f.z(c) = Fwd(z(c));
+      f.z(k) = zk;
+      try {
+        solvePosition(f, 0.0);
+      } catch (const NumericalError& e) {
+        throw NumericalError(0.0, "the loops cannot be closed " + where + " for the derivatives: " + e.what());
+      }
+      f.zd.setZero();
+      f.zd(k) = Fwd(1.0);
+      solveVelocity(f);
+      return measure(f, w);
+    };
+    Fwd zk(z_ref(k));
+    zk.derivatives().setZero();
+    const PointValues<Fwd> v = pass(z_ref, zk, "at the design position");
     for (size_t j = 0; j < nc; ++j) {
       const Eigen::Index jj = static_cast<Eigen::Index>(j);
       // travel: of the absolute height (0, see above)
@@ -255,28 +262,15 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
     // coordinate carries dq/db = -(∂travel/∂b) / (∂travel/∂q) into a second pass.
     for (size_t i = 0; i < z_points.size(); ++i) {
       const double q = out.points[i].q;
-      auto pass = [&](const Fwd& zk) {
-        for (Eigen::Index c = 0; c < z_points[i].size(); ++c) f.z(c) = Fwd(z_points[i](c));
-        f.z(k) = zk;
-        try {
-          solvePosition(f, 0.0);
-        } catch (const NumericalError& e) {
-          throw NumericalError(0.0, "the loops cannot be closed at " + o.coordinate + " = " + formatNumber(q) + " " +
-                                        out.coordinate_unit + " for the derivatives: " + e.what());
-        }
-        f.zd.setZero();
-        f.zd(k) = Fwd(1.0);
-        solveVelocity(f);
-        return measure(f, w);
-      };
-      Fwd zk(q);
+      const std::string where = "at " + o.coordinate + " = " + formatNumber(q) + " " + out.coordinate_unit;
+      zk = Fwd(q);
       zk.derivatives().setZero();
-      const PointValues<Fwd> held = pass(zk);
+      const PointValues<Fwd> held = pass(z_points[i], zk, where);
       if (!(dtravel_dq[i] != 0))
-        throw NumericalError(0.0, "the travel does not move with " + o.coordinate + " at " + formatNumber(q) + " " +
-                                      out.coordinate_unit + ": no derivative at fixed travel there");
+        throw NumericalError(0.0, "the travel does not move with the swept coordinate " + where +
+                                      ": no derivative at fixed travel there");
       zk.derivatives() = -held.travel_abs.derivatives() / dtravel_dq[i];
-      const PointValues<Fwd> at = pass(zk);
+      const PointValues<Fwd> at = pass(z_points[i], zk, where);
       for (size_t j = 0; j < nc; ++j) {
         const Eigen::Index jj = static_cast<Eigen::Index>(j);
         KinematicsPoint pt = asPoint(at, [jj](const Fwd& x) { return x.derivatives()(jj); });

@@ -20,31 +20,33 @@ namespace camber::app {
 namespace {
 
 // The derivatives at the design position: per millimetre of the parameter when it is a length
-// (a hardpoint), else per unit of the parameter.
+// (a hardpoint), per milliradian of an angle (an axis inclination), else per unit.
 void printDerivatives(const Model& m, const KinematicsResult& r, const std::string& csv) {
   const double deg = 180.0 / M_PI;
   std::printf("\nSensitivity of the design-position characteristics (q = 0) to the parameters, exact (forward AD through "
               "the loops' position and velocity problems), per mm of a hardpoint:\n");
-  std::printf("  %-12s %12s %14s %13s %11s %11s %12s %13s\n", "parameter", "toe[deg/mm]", "bumpst[d/m/mm]",
-              "cambgain[d/m/mm]", "RC[mm/mm]", "KPI[deg/mm]", "cast[deg/mm]", "offset[mm/mm]");
+  std::printf("  %-12s %12s %14s %13s %11s %13s %11s %12s %13s\n", "parameter", "toe[deg/mm]", "bumpst[d/m/mm]",
+              "cambgain[d/m/mm]", "RC[mm/mm]", "path[mm/m/mm]", "KPI[deg/mm]", "cast[deg/mm]", "offset[mm/mm]");
   for (size_t j = 0; j < r.params.size(); ++j) {
     const Parameter& p = m.parameters[static_cast<size_t>(r.params[j])];
-    const double per = p.unit == "m" ? 1e-3 : 1.0;  // per mm, or per unit
+    const double per = p.unit == "m" || p.unit == "rad" ? 1e-3 : 1.0;  // per mm or mrad, or per unit
+    const std::string note = p.unit == "m" ? "" : p.unit == "rad" ? "  (per mrad)" : "  (per " + p.unit + ")";
     const KinematicsPoint& d = r.derivatives[j];
-    std::printf("  %-12s %12.5f %14.4f %13.4f %11.3f %11.5f %12.5f %13.4f%s\n", p.name.c_str(), d.steer * deg * per,
-                d.dsteer_dtravel * deg * per, d.dcamber_dtravel * deg * per, 1e3 * d.roll_centre * per, d.kingpin * deg * per,
-                d.caster * deg * per, 1e3 * d.kingpin_offset * per, p.unit == "m" ? "" : ("  (per " + p.unit + ")").c_str());
+    std::printf("  %-12s %12.5f %14.4f %13.4f %11.3f %13.4f %11.5f %12.5f %13.4f%s\n", p.name.c_str(), d.steer * deg * per,
+                d.dsteer_dtravel * deg * per, d.dcamber_dtravel * deg * per, 1e3 * d.roll_centre * per,
+                1e3 * d.dx_dtravel * per, d.kingpin * deg * per, d.caster * deg * per, 1e3 * d.kingpin_offset * per,
+                note.c_str());
   }
   std::printf("  (toe and camber at design height do not move: every point is given there; a hardpoint changes the slopes "
               "and the axis)\n");
   if (csv.empty()) return;
   const std::vector<std::string> names = {"parameter", "steer", "camber", "half_track", "contact_x", "roll_centre",
-                                          "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster", "kingpin_offset"};
+                                          "dsteer_dtravel", "dcamber_dtravel", "dx_dtravel", "kingpin", "caster", "kingpin_offset"};
   // Per unit of the row's parameter (m for a hardpoint): "rad/(parameter unit)".
   std::vector<std::string> units = {"", "rad/(parameter unit)", "rad/(parameter unit)", "m/(parameter unit)",
                                     "m/(parameter unit)", "m/(parameter unit)", "rad/m/(parameter unit)",
-                                    "rad/m/(parameter unit)", "rad/(parameter unit)", "rad/(parameter unit)",
-                                    "m/(parameter unit)"};
+                                    "rad/m/(parameter unit)", "m/m/(parameter unit)", "rad/(parameter unit)",
+                                    "rad/(parameter unit)", "m/(parameter unit)"};
   writeFileAtomically(csv, [&](std::ostream& os) {
     for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
     os << "\n";
@@ -52,7 +54,7 @@ void printDerivatives(const Model& m, const KinematicsResult& r, const std::stri
       const KinematicsPoint& d = r.derivatives[j];
       std::string row = m.parameters[static_cast<size_t>(r.params[j])].name;
       for (double v : {d.steer, d.camber, d.half_track, d.contact_x, d.roll_centre, d.dsteer_dtravel, d.dcamber_dtravel,
-                       d.kingpin, d.caster, d.kingpin_offset}) {
+                       d.dx_dtravel, d.kingpin, d.caster, d.kingpin_offset}) {
         row += ',';
         appendCsvNumber(row, v, 10);
       }
@@ -66,12 +68,12 @@ void printDerivatives(const Model& m, const KinematicsResult& r, const std::stri
 // The derivatives along the curve at fixed travel: a row per parameter and sweep point.
 void writeCurveDerivatives(const Model& m, const KinematicsResult& r, const std::string& csv) {
   const std::vector<std::string> names = {"parameter", "q", "travel", "dq", "steer", "camber", "half_track", "contact_x",
-                                          "roll_centre", "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster",
+                                          "roll_centre", "dsteer_dtravel", "dcamber_dtravel", "dx_dtravel", "kingpin", "caster",
                                           "kingpin_offset"};
   const std::string per = "/(parameter unit)";
   const std::vector<std::string> units = {"", r.coordinate_unit, "m", r.coordinate_unit + per, "rad" + per, "rad" + per,
-                                          "m" + per, "m" + per, "m" + per, "rad/m" + per, "rad/m" + per, "rad" + per,
-                                          "rad" + per, "m" + per};
+                                          "m" + per, "m" + per, "m" + per, "rad/m" + per, "rad/m" + per, "m/m" + per,
+                                          "rad" + per, "rad" + per, "m" + per};
   writeFileAtomically(csv, [&](std::ostream& os) {
     for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
     os << "\n";
@@ -81,7 +83,7 @@ void writeCurveDerivatives(const Model& m, const KinematicsResult& r, const std:
         const KinematicsPoint& d = r.curve_derivatives[j][i];
         std::string row = m.parameters[static_cast<size_t>(r.params[j])].name;
         for (double v : {p.q, p.travel, d.q, d.steer, d.camber, d.half_track, d.contact_x, d.roll_centre, d.dsteer_dtravel,
-                         d.dcamber_dtravel, d.kingpin, d.caster, d.kingpin_offset}) {
+                         d.dcamber_dtravel, d.dx_dtravel, d.kingpin, d.caster, d.kingpin_offset}) {
           row += ',';
           appendCsvNumber(row, v + 0.0, 10);  // + 0.0: no "-0" where a derivative vanishes
         }
@@ -150,29 +152,30 @@ void registerKinematics(CLI::App& app) {
                 coordinate.c_str(),
                 r.has_kingpin ? (", kingpin axis through " + r.kingpin_joints[0] + " and " + r.kingpin_joints[1]).c_str()
                               : ", no kingpin (the carrier has no two ball joints on a near-vertical axis)");
-    std::printf("  %10s %9s %9s %9s %11s %10s %11s %11s %9s %9s %10s\n", ("q [" + r.coordinate_unit + "]").c_str(),
+    std::printf("  %10s %9s %9s %9s %11s %10s %11s %11s %10s %9s %9s %10s\n", ("q [" + r.coordinate_unit + "]").c_str(),
                 "travel[mm]", "toe[deg]", "camb[deg]", "halftrack[m]", "RC[mm]", "bumpst[d/m]", "cambgain[d/m]",
-                "KPI[deg]", "cast[deg]", "offset[mm]");
+                "path[mm/m]", "KPI[deg]", "cast[deg]", "offset[mm]");
     for (const KinematicsPoint& p : r.points)
-      std::printf("  %10.5f %9.2f %9.4f %9.4f %11.4f %10.1f %11.3f %11.3f %9.3f %9.3f %10.1f\n", p.q, 1e3 * p.travel,
+      std::printf("  %10.5f %9.2f %9.4f %9.4f %11.4f %10.1f %11.3f %11.3f %10.1f %9.3f %9.3f %10.1f\n", p.q, 1e3 * p.travel,
                   p.steer * deg, p.camber * deg, p.half_track, 1e3 * p.roll_centre, p.dsteer_dtravel * deg,
-                  p.dcamber_dtravel * deg, p.kingpin * deg, p.caster * deg, 1e3 * p.kingpin_offset);
+                  p.dcamber_dtravel * deg, 1e3 * p.dx_dtravel, p.kingpin * deg, p.caster * deg, 1e3 * p.kingpin_offset);
     std::printf("  (toe: steer angle relative to the bodywork, positive left; camber positive with the top outwards; RC: "
-                "roll-centre height above the contact point; bump steer and camber gain per metre of travel)\n");
+                "roll-centre height above the contact point; bump steer and camber gain per metre of travel; path: the wheel "
+                "centre's fore-aft motion per metre of travel, positive forward)\n");
     if (!r.params.empty()) printDerivatives(m, r, derivatives_out);
     if (!curve_out.empty()) writeCurveDerivatives(m, r, curve_out);
     if (out.empty()) return;
     const std::vector<std::string> names = {"q", "travel", "steer", "camber", "half_track", "contact_x", "roll_centre",
-                                            "dsteer_dtravel", "dcamber_dtravel", "kingpin", "caster", "kingpin_offset"};
+                                            "dsteer_dtravel", "dcamber_dtravel", "dx_dtravel", "kingpin", "caster", "kingpin_offset"};
     const std::vector<std::string> units = {r.coordinate_unit, "m", "rad", "rad", "m", "m", "m", "rad/m", "rad/m",
-                                            "rad", "rad", "m"};
+                                            "m/m", "rad", "rad", "m"};
     writeFileAtomically(out, [&](std::ostream& os) {
       for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
       os << "\n";
       for (const KinematicsPoint& p : r.points) {
         std::string row;
         for (double v : {p.q, p.travel, p.steer, p.camber, p.half_track, p.contact_x, p.roll_centre, p.dsteer_dtravel,
-                         p.dcamber_dtravel, p.kingpin, p.caster, p.kingpin_offset}) {
+                         p.dcamber_dtravel, p.dx_dtravel, p.kingpin, p.caster, p.kingpin_offset}) {
           if (!row.empty()) row += ',';
           appendCsvNumber(row, v, 10);
         }

@@ -175,6 +175,21 @@ std::vector<Case> catalogue() {
        }, 2, {"m.json", "/bodies/0/mass", "duplicate key"}},
       modelCase("top level array", [](Json& j) { j = Json::array(); }, {"m.json", "object"}),
       modelCase("negative mass", [](Json& j) { j["bodies"][0]["mass"] = -1; }, {"m.json", "/bodies/0/mass", "positive"}),
+      modelCase("parametric axis on a spherical joint",
+                [](Json& j) {
+                  j["joints"][0]["type"] = "spherical";
+                  j["joints"][0]["axis"] = {0, "0 * $L", 1};
+                },
+                {"m.json", "/joints/0/axis", "revolute and prismatic"}),
+      modelCase("parametric axis on a cut joint",
+                [](Json& j) {
+                  Json cut = j["joints"][0];
+                  cut["name"] = "again";
+                  cut["cut"] = true;
+                  cut["axis"] = {0, "0 * $L", 1};
+                  j["joints"].push_back(cut);
+                },
+                {"m.json", "/joints/1/axis", "closes a loop"}),
       modelCase("unknown body key", [](Json& j) { j["bodies"][0]["colour"] = "red"; }, {"m.json", "/bodies/0", "colour"}),
       // Found by the fuzzer: the walk to ground met a parent (listed later) that no joint holds.
       modelCase("parent body without a joint", [](Json& j) {

@@ -135,40 +135,63 @@ TEST(Hardpoints, ExpressionsAndHardpointsLoad) {
   EXPECT_DOUBLE_EQ(m.joints[0].point.x(), 0.1);
 }
 
-// The pendulum's period follows its length 1 - px, and the angle's sensitivity to the pivot
-// position is that of the parameter it names: DDM against central differences, at two tolerances.
-TEST(Hardpoints, PendulumPivotSensitivityMatchesFiniteDifferences) {
+// DDM against central differences of whole runs (setParameter ± h) on a pendulum model, at two
+// tolerances, for the given channels.
+void pendulumAgainstFiniteDifferences(const std::string& file, const std::string& param,
+                                      const std::vector<std::string>& channels, double h) {
   for (double rtol : {1e-8, 1e-10}) {
-    Model m = loadModel(pendulumFile());
+    Model m = loadModel(file);
     SimulationOptions o;
     o.t_end = 1.0;
     o.dt_out = 0.01;
     o.integrator.rtol = rtol;
     o.integrator.atol = 1e-2 * rtol;
-    const int px = m.findParameter("px");
-    const SensitivityResult r = simulateWithSensitivities(m, o, selectParameters(m, {"px"}));
-    const double h = 1e-5;
+    const int k = m.findParameter(param);
+    const double b = m.parameters[static_cast<size_t>(k)].value;
+    const SensitivityResult r = simulateWithSensitivities(m, o, selectParameters(m, {param}));
     SimulationOptions fo = o;
     fo.integrator.rtol = 1e-12;
     fo.integrator.atol = 1e-14;
     Model mp = m, mm = m;
-    mp.setParameter(px, h);
-    mm.setParameter(px, -h);
+    mp.setParameter(k, b + h);
+    mm.setParameter(k, b - h);
     const SimulationResult rp = simulate(mp, fo), rm = simulate(mm, fo);
-    for (const char* ch : {"q.pivot.angle", "qd.pivot.angle"}) {
+    for (const std::string& ch : channels) {
       const auto& ad = *r.find(0, ch);
       const auto& vp = test::channel(rp, ch);
       const auto& vm = test::channel(rm, ch);
       double worst = 0, scale = 0;
-      for (size_t k = 0; k < vp.size(); ++k) {
-        const double fd = (vp[k] - vm[k]) / (2 * h);
-        worst = std::max(worst, std::abs(ad[k] - fd));
+      for (size_t i = 0; i < vp.size(); ++i) {
+        const double fd = (vp[i] - vm[i]) / (2 * h);
+        worst = std::max(worst, std::abs(ad[i] - fd));
         scale = std::max(scale, std::abs(fd));
       }
-      EXPECT_GT(scale, 0.1) << ch;  // a shorter pendulum swings faster: the phase moves
-      EXPECT_LT(worst, 3e-5 * scale) << ch << " rtol " << rtol << ": max |AD - FD| " << worst << " of " << scale;
+      EXPECT_GT(scale, 0.1) << ch;  // the parameter moves the swing: the phase moves
+      EXPECT_LT(worst, 3e-5 * scale) << param << " " << ch << " rtol " << rtol << ": max |AD - FD| " << worst << " of "
+                                     << scale;
     }
   }
+}
+
+// The pendulum's period follows its length 1 - px, and the angle's sensitivity to the pivot
+// position is that of the parameter it names.
+TEST(Hardpoints, PendulumPivotSensitivityMatchesFiniteDifferences) {
+  pendulumAgainstFiniteDifferences(pendulumFile(), "px", {"q.pivot.angle", "qd.pivot.angle"}, 1e-5);
+}
+
+// A joint axis that depends on a parameter: gravity drives the swing with g cos(tilt), and the
+// bob leaves the x-y plane; the sensitivities of the swing and of the bob's height out of the
+// plane (pos.bob.z) against central differences.
+TEST(Hardpoints, TiltedAxisSensitivityMatchesFiniteDifferences) {
+  const std::string file = std::string(CAMBER_SOURCE_DIR) + "/tests/data/models/tilted-axis-pendulum.json";
+  Model m = loadModel(file);
+  ASSERT_TRUE(m.joints[0].axis_parametric && m.nodes[0].axis_parametric);
+  EXPECT_NEAR(m.nodes[0].axis.y(), std::sin(0.3), 1e-15);
+  m.setParameter(m.findParameter("tilt"), 0.5);  // the double geometry follows
+  EXPECT_NEAR(m.nodes[0].axis.z(), std::cos(0.5), 1e-15);
+  EXPECT_NEAR(m.joints[0].frame.col(2).y(), std::sin(0.5), 1e-15);
+  EXPECT_NEAR(m.joints[0].frame.col(0).dot(m.joints[0].frame.col(2)), 0.0, 1e-15);
+  pendulumAgainstFiniteDifferences(file, "tilt", {"q.pivot.angle", "qd.pivot.angle", "pos.bob.z"}, 1e-5);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -180,15 +203,21 @@ using test::coachManeuver;
 TEST(Hardpoints, CoachFrontHardpointsAreMirroredParameters) {
   const Model m = loadModel(coachFile());
   ASSERT_TRUE(m.hasParametricGeometry());
-  int hardpoints = 0;
+  int hardpoints = 0, inclinations = 0;
   for (const Parameter& p : m.parameters)
     if (p.name.rfind("hp_", 0) == 0) {
-      ++hardpoints;
       EXPECT_FALSE(p.design) << p.name;  // the paper's 19 stay the default set
+      if (p.unit == "rad") {
+        ++inclinations;  // the wishbones' inner axes, +-0.05 rad
+        EXPECT_NEAR(p.upper - p.lower, 0.1, 1e-12) << p.name;
+        continue;
+      }
+      ++hardpoints;
       EXPECT_EQ(p.unit, "m");
       EXPECT_NEAR(p.upper - p.lower, 0.04, 1e-12) << p.name;
     }
   EXPECT_EQ(hardpoints, 15);
+  EXPECT_EQ(inclinations, 2);
   auto joint = [&m](const std::string& n) -> const Joint& {
     for (const Joint& j : m.joints)
       if (j.name == n) return j;
@@ -246,9 +275,13 @@ TEST(Hardpoints, CoachStepSteerMatchesFiniteDifferences) {
   hardpointAgainstFiniteDifferences("step-steer", 1.6, "hp_ubj_x", {"vehicle.cg.ay", "tire.fl.mz"}, 1e-4, 2e-4);
 }
 
-// Over a speed bump: the lower wishbone pivot height against the front vertical motion.
+// Over a speed bump: the lower wishbone pivot height against the front vertical motion; the
+// lower wishbones' axis inclination (anti-dive geometry: the wheel's path tilts in the side view)
+// against pitch, the front vertical acceleration and the tire's longitudinal force.
 TEST(Hardpoints, CoachBumpMatchesFiniteDifferences) {
   hardpointAgainstFiniteDifferences("speed-bumps", 1.2, "hp_la_z", {"q.chassis.z", "vehicle.cg.az", "tire.fl.fy"}, 1e-4, 2e-4);
+  hardpointAgainstFiniteDifferences("speed-bumps", 1.2, "hp_la_incl", {"q.chassis.pitch", "vehicle.cg.az", "tire.fl.fx"},
+                                    1e-4, 2e-4);
 }
 
 // The handling objective's exact gradient with respect to hardpoints (evaluate, projects and the
@@ -288,7 +321,7 @@ KinematicsResult designKinematics(const std::map<std::string, double>& set, cons
 }
 
 TEST(Hardpoints, KinematicsDerivativesMatchFiniteDifferences) {
-  const std::vector<std::string> names = {"hp_tro_z", "hp_tri_z", "hp_la_z", "hp_ua_y", "hp_ubj_y", "hp_lbj_x"};
+  const std::vector<std::string> names = {"hp_tro_z", "hp_tri_z", "hp_la_z", "hp_ua_y", "hp_ubj_y", "hp_lbj_x", "hp_la_incl"};
   const KinematicsResult ad = designKinematics({}, names);
   ASSERT_EQ(ad.derivatives.size(), names.size());
   const Model m = loadModel(coachFile());
@@ -301,6 +334,7 @@ TEST(Hardpoints, KinematicsDerivativesMatchFiniteDifferences) {
     const std::pair<const char*, std::array<double, 3>> fields[] = {
         {"bump steer", {d.dsteer_dtravel, p.dsteer_dtravel, q.dsteer_dtravel}},
         {"camber gain", {d.dcamber_dtravel, p.dcamber_dtravel, q.dcamber_dtravel}},
+        {"wheel path", {d.dx_dtravel, p.dx_dtravel, q.dx_dtravel}},
         {"roll centre", {d.roll_centre, p.roll_centre, q.roll_centre}},
         {"kingpin", {d.kingpin, p.kingpin, q.kingpin}},
         {"caster", {d.caster, p.caster, q.caster}},
@@ -328,7 +362,7 @@ TEST(Hardpoints, KinematicsDerivativesMatchFiniteDifferences) {
 // through three points 2 mrad apart) at the unperturbed point's travel; and at the design
 // position they are the design-position derivatives.
 TEST(Hardpoints, KinematicsCurveDerivativesAtFixedTravelMatchFiniteDifferences) {
-  const std::vector<std::string> names = {"hp_tro_z", "hp_la_z", "hp_lbj_y"};
+  const std::vector<std::string> names = {"hp_tro_z", "hp_la_z", "hp_lbj_y", "hp_ua_incl"};
   auto sweep = [](const std::map<std::string, double>& set, const std::vector<std::string>& params, double from,
                   double to, int points) {
     const Model m = loadModel(coachFile(), set);
@@ -347,12 +381,13 @@ TEST(Hardpoints, KinematicsCurveDerivativesAtFixedTravelMatchFiniteDifferences) 
   const double h = 1e-5, delta = 2e-3;  // [m], [rad]
   // The characteristics of a sweep point as an array, and their quadratic interpolation in travel.
   auto fields = [](const KinematicsPoint& p) {
-    return std::array<double, 8>{p.q, p.steer, p.camber, p.half_track, p.roll_centre, p.dsteer_dtravel, p.dcamber_dtravel,
-                                 p.kingpin_offset};
+    return std::array<double, 9>{p.q, p.steer, p.camber, p.half_track, p.roll_centre, p.dsteer_dtravel, p.dcamber_dtravel,
+                                 p.kingpin_offset, p.dx_dtravel};
   };
-  const char* what[] = {"q", "toe", "camber", "half track", "roll centre", "bump steer", "camber gain", "kingpin offset"};
+  const char* what[] = {"q", "toe", "camber", "half track", "roll centre", "bump steer", "camber gain", "kingpin offset",
+                        "wheel path"};
   auto atTravel = [&](const KinematicsResult& r, double t) {
-    std::array<double, 8> out{};
+    std::array<double, 9> out{};
     const double t0 = r.points[0].travel, t1 = r.points[1].travel, t2 = r.points[2].travel;
     const double l0 = (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2)), l1 = (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2)),
                  l2 = (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1));

@@ -99,6 +99,26 @@ TEST(Kinematics, RigidAxleLinksAreNotAKingpin) {
   for (const KinematicsPoint& p : r.points) EXPECT_TRUE(std::isnan(p.kingpin));
 }
 
+// The wheel path in the side view: with both wishbones' inner axes inclined by θ (front end up),
+// the wishbones swing in planes perpendicular to their axes, so the wheel centre's path turns by
+// about θ: d(dx/dtravel) ≈ -tan θ (to 10 %: the upright also turns about its kingpin with bump
+// steer); one axis alone turns it by less.
+TEST(Kinematics, InclinedWishboneAxesTurnTheWheelPath) {
+  const Model flat = loadModel(kCoach);
+  for (double theta : {0.02, 0.04, -0.03}) {
+    const Model tilted = loadModel(kCoach, {{"hp_la_incl", theta}, {"hp_ua_incl", theta}});
+    const double a = sweep(flat, "lower_arm_fl.angle", "fl", -0.05, 0.05, 3).points[1].dx_dtravel;
+    const double b = sweep(tilted, "lower_arm_fl.angle", "fl", -0.05, 0.05, 3).points[1].dx_dtravel;
+    EXPECT_NEAR(b - a, -std::tan(theta), 0.1 * std::abs(std::tan(theta))) << theta;
+  }
+  // Inclining one axis of the pair alone turns the path by less than both together.
+  const Model lower = loadModel(kCoach, {{"hp_la_incl", 0.04}});
+  const double a = sweep(flat, "lower_arm_fl.angle", "fl", -0.05, 0.05, 3).points[1].dx_dtravel;
+  const double l = sweep(lower, "lower_arm_fl.angle", "fl", -0.05, 0.05, 3).points[1].dx_dtravel;
+  EXPECT_LT(l - a, 0.0);
+  EXPECT_GT(l - a, -std::tan(0.04));
+}
+
 TEST(Kinematics, RefusedInputs) {
   const Model m = loadModel(kCoach);
   EXPECT_THROW(sweep(m, "no_joint.angle", "fl", -0.1, 0.1, 5), InputError);

@@ -311,13 +311,14 @@ def front_kinematics(camber, tmp):
     rows = list(csv.DictReader(open(out)))
     d = 180 / math.pi
     lines = ["| lower arm [rad] | travel [mm] | toe [deg] | camber [deg] | half track [m] | roll centre [mm] "
-             "| bump steer [deg/m] | camber gain [deg/m] | kingpin incl. [deg] | caster [deg] | kingpin offset [mm] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| bump steer [deg/m] | camber gain [deg/m] | wheel path [mm/m] | kingpin incl. [deg] | caster [deg] "
+             "| kingpin offset [mm] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows[::2]:
         f = {k: float(v) for k, v in r.items()}
         lines.append(f"| {f['q']:.2f} | {round(1e3 * f['travel'], 1) + 0.0:.1f} | {d * f['steer']:.3f} | {d * f['camber']:.3f} "
                      f"| {f['half_track']:.4f} | {1e3 * f['roll_centre']:.0f} | {d * f['dsteer_dtravel']:.2f} "
-                     f"| {d * f['dcamber_dtravel']:.2f} | {d * f['kingpin']:.2f} | {d * f['caster']:.2f} "
+                     f"| {d * f['dcamber_dtravel']:.2f} | {1e3 * f['dx_dtravel']:.1f} | {d * f['kingpin']:.2f} | {d * f['caster']:.2f} "
                      f"| {1e3 * f['kingpin_offset']:.0f} |")
     return "\n".join(lines)
 
@@ -329,8 +330,8 @@ def hardpoint_kinematics(camber, tmp):
     run(camber, "kinematics", COACH, "--coordinate", "lower_arm_fl.angle", "--range", "-0.12:0.12",
         "--points", "3", "--tire", "fl", "--out", out, "--params", "hp_*", "--derivatives-out", dout)
     d = 180 / math.pi
-    lines = ["| hardpoint (+1 mm) | bump steer [deg/m] | camber gain [deg/m] | roll centre [mm] | kingpin incl. [deg] "
-             "| caster [deg] | kingpin offset [mm] |", "|---|---|---|---|---|---|---|"]
+    lines = ["| hardpoint (+1 mm; an axis inclination +1 mrad) | bump steer [deg/m] | camber gain [deg/m] | roll centre [mm] "
+             "| wheel path [mm/m] | kingpin incl. [deg] | caster [deg] | kingpin offset [mm] |", "|---|---|---|---|---|---|---|---|"]
     def cell(v, fmt):
         s = fmt.format(v)
         return "0" if float(s) == 0 else s
@@ -338,6 +339,7 @@ def hardpoint_kinematics(camber, tmp):
         f = {k: float(v) for k, v in r.items() if k != "parameter"}
         lines.append(f"| `{r['parameter']}` | {cell(1e-3 * d * f['dsteer_dtravel'], '{:.3f}')} "
                      f"| {cell(1e-3 * d * f['dcamber_dtravel'], '{:.3f}')} | {cell(f['roll_centre'], '{:.2f}')} "
+                     f"| {cell(f['dx_dtravel'], '{:.3f}')} "
                      f"| {cell(1e-3 * d * f['kingpin'], '{:.4f}')} | {cell(1e-3 * d * f['caster'], '{:.4f}')} "
                      f"| {cell(f['kingpin_offset'], '{:.3f}')} |")
     return "\n".join(lines)

@@ -205,6 +205,22 @@ for prefix, point, coords, what in HARDPOINTS:
                        "in ground axes at the reference configuration"))
         NOT_DESIGN = NOT_DESIGN + (prefix + "_" + c,)
 
+# The wishbones' inner axes' inclination in the side view [rad], positive with the axis's front end
+# up, as parameters: the axis is [cos, 0, sin] of it (along x at the reference, 0). Inclined
+# axes give anti-dive (the wheel centre's path tilts rearward under bump); the window is +-0.05 rad.
+HP_ANGLE_WINDOW = 0.05
+AXIS_PARAMS = [("hp_la_incl", "lower"), ("hp_ua_incl", "upper")]
+for n, which in AXIS_PARAMS:
+    PARAMS.append((n, 0.0, "rad", "front hardpoint, both sides: the " + which + " wishbone's inner axis inclination in "
+                   "the side view, positive with its front end up (axis [cos, 0, sin] of it in ground axes at the "
+                   "reference configuration)"))
+    NOT_DESIGN = NOT_DESIGN + (n,)
+
+
+def incl_axis(name):
+    return ["cos($" + name + ")", 0, "sin($" + name + ")"]
+
+
 def hp(point, side="l"):
     """The point with its hardpoint coordinates as parameter references (mirrored for side r)."""
     for prefix, p, coords, _ in HARDPOINTS:
@@ -406,9 +422,9 @@ for s in ("l", "r"):
     m = (lambda p: p) if s == "l" else mirror
     joints += [
         {"name": "lower_arm_f" + s, "type": "revolute", "parent": "body_front", "child": "lower_arm_f" + s,
-         "point": hp(LA_AXIS, s), "axis": [1, 0, 0], "description": "lower wishbone inner axis (bushings at x = +-0.22 m)"},
+         "point": hp(LA_AXIS, s), "axis": incl_axis("hp_la_incl"), "description": "lower wishbone inner axis (bushings at x = +-0.22 m)"},
         {"name": "upper_arm_f" + s, "type": "revolute", "parent": "body_front", "child": "upper_arm_f" + s,
-         "point": hp(UA_AXIS, s), "axis": [1, 0, 0], "description": "upper wishbone inner axis (bushings at x = +-0.18 m)"},
+         "point": hp(UA_AXIS, s), "axis": incl_axis("hp_ua_incl"), "description": "upper wishbone inner axis (bushings at x = +-0.18 m)"},
         {"name": "lower_ball_f" + s, "type": "spherical", "parent": "lower_arm_f" + s, "child": "upright_f" + s,
          "point": hp(LBJ, s), "description": "lower ball joint (tree joint of the upright)"},
         {"name": "upper_ball_f" + s, "type": "spherical", "parent": "upper_arm_f" + s, "child": "upright_f" + s,
@@ -529,7 +545,8 @@ doc = {
     "units": "SI",
     "gravity": [0, 0, -9.81],
     "parameters": {n: dict({"value": v, "unit": u, "description": d}, **({"design": False} if n in NOT_DESIGN else {}),
-                           **({"lower": r(v - HP_WINDOW), "upper": r(v + HP_WINDOW)} if n.startswith("hp_") else {}))
+                           **({"lower": r(v - HP_ANGLE_WINDOW), "upper": r(v + HP_ANGLE_WINDOW)} if n.endswith("_incl")
+                              else {"lower": r(v - HP_WINDOW), "upper": r(v + HP_WINDOW)} if n.startswith("hp_") else {}))
                    for n, v, u, d in PARAMS},
     "bodies": [body_json(b) for b in bodywork + others],
     "joints": joints,

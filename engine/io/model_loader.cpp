@@ -412,6 +412,17 @@ class Builder {
       const bool axial = jt.type == JointType::Revolute || jt.type == JointType::Prismatic ||
                          jt.type == JointType::Cylindrical || jt.type == JointType::Universal;
       jt.frame = jointFrame(j, &m_, axial);
+      if (j.has("axis")) {
+        // An axis that depends on parameters (a wishbone pivot axis's inclination): carried in
+        // the scalar type like a hardpoint.
+        const Real3 ar = j["axis"].real3(m_);
+        if (parametric(ar)) {
+          if (jt.type != JointType::Revolute && jt.type != JointType::Prismatic)
+            j["axis"].fail("an axis that depends on parameters is supported on revolute and prismatic joints only");
+          jt.axis_r = ar;
+          jt.axis_parametric = true;
+        }
+      }
       if (j.has("point")) {
         readPoint(j["point"], jt.point_r, jt.point, jt.parametric);
       } else if (jt.type == JointType::Free || jt.type == JointType::Rigid || jt.type == JointType::Prismatic) {
@@ -424,6 +435,9 @@ class Builder {
       const bool explicit_cut = j.has("cut") && j["cut"].boolean();
       jt.cut = explicit_cut || tree_joint[static_cast<size_t>(jt.child)] >= 0;
       if (jt.cut && jt.type == JointType::Free) j["type"].fail("a free joint cannot close a loop");
+      if (jt.cut && jt.axis_parametric)
+        j["axis"].fail("a joint that closes a loop cannot have an axis that depends on parameters (its constraint rows "
+                       "keep the axis as loaded): give numbers, or choose the tree so that this joint is not the cut");
       if (!jt.cut) tree_joint[static_cast<size_t>(jt.child)] = static_cast<int>(i);
       m_.joints.push_back(jt);
     }
@@ -459,6 +473,8 @@ class Builder {
           nd.point = jt.point;
           nd.point_r = jt.point_r;
           nd.parametric = jt.parametric;
+          nd.axis_r = jt.axis_r;
+          nd.axis_parametric = jt.axis_parametric;  // revolute and prismatic joints: one mobility, about z
           nd.joint = static_cast<int>(ji);
           node = static_cast<int>(m_.nodes.size());
           nd.path.push_back(node);

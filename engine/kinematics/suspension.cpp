@@ -65,6 +65,7 @@ template <class S>
 struct PointValues {
   S travel_abs, steer, camber, half_track, contact_x, roll_centre, dsteer, dcamber, kingpin, caster, offset;
   S dtravel;  // the travel's rate per unit rate of the swept coordinate
+  S dx;       // the wheel centre's fore-aft motion per unit travel
 };
 
 // The characteristics at the current configuration (positions and rates solved). travel_abs:
@@ -90,6 +91,7 @@ PointValues<S> measure(const Data<S>& d, const Sweep& w) {
   const S dcamber = -side * s.da.z() / S(sqrt(S(1.0 - az * az)));
   pt.dsteer = value(dtravel) != 0 ? S(dsteer / dtravel) : S(kNaN);
   pt.dcamber = value(dtravel) != 0 ? S(dcamber / dtravel) : S(kNaN);
+  pt.dx = value(dtravel) != 0 ? S(s.dc.x() / dtravel) : S(kNaN);
   // Roll centre: the line through the contact point perpendicular to its front-view path.
   pt.roll_centre = value(s.dp.z()) != 0 ? S(s.p.y() * s.dp.y() / s.dp.z()) : S(kNaN);
   pt.kingpin = pt.caster = pt.offset = S(kNaN);
@@ -121,6 +123,7 @@ KinematicsPoint asPoint(const PointValues<S>& v, Get get) {
   pt.roll_centre = get(v.roll_centre);
   pt.dsteer_dtravel = get(v.dsteer);
   pt.dcamber_dtravel = get(v.dcamber);
+  pt.dx_dtravel = get(v.dx);
   pt.kingpin = get(v.kingpin);
   pt.caster = get(v.caster);
   pt.kingpin_offset = get(v.offset);

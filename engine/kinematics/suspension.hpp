@@ -9,6 +9,7 @@
 //   camber      the wheel plane's inclination from the bodywork's vertical, positive with the
 //               wheel's top leaning outwards [rad];
 //   half track  the contact point's distance from the bodywork's x-z plane [m]; contact x [m];
+//   wheel path  the wheel centre's fore-aft motion per unit travel (side view) [m/m];
 //   roll centre the height above the contact point where the line through the contact point,
 //               perpendicular to its path in the front view (its velocity under travel), meets
 //               the centre plane y = 0: the roll centre of a symmetric suspension [m];
@@ -47,6 +48,9 @@ struct KinematicsPoint {
   double roll_centre = 0;       // [m] above the contact point (NaN where the path is horizontal)
   double dsteer_dtravel = 0;    // [rad/m] bump steer gradient
   double dcamber_dtravel = 0;   // [rad/m] camber gain
+  // [m/m] the wheel centre's fore-aft motion per unit travel (side view, positive forward): the
+  // tangent of its path's inclination, the anti-dive / anti-lift geometry of the suspension
+  double dx_dtravel = 0;
   double kingpin = 0, caster = 0, kingpin_offset = 0;  // [rad, rad, m]; NaN without ball joints
 };
 

@@ -75,7 +75,7 @@ Eigen::Vector3d Model::valueOf(const Real3& r) const { return {valueOf(r[0]), va
 
 bool Model::hasParametricGeometry() const {
   for (const Joint& j : joints)
-    if (j.parametric) return true;
+    if (j.parametric || j.axis_parametric) return true;
   for (const ConstraintRow& r : rows)
     if (r.parametric) return true;
   for (const ForceElement& e : forces)
@@ -84,10 +84,22 @@ bool Model::hasParametricGeometry() const {
 }
 
 void Model::refreshGeometry() {
-  for (Joint& j : joints)
+  for (Joint& j : joints) {
     if (j.parametric) j.point = valueOf(j.point_r);
-  for (Node& n : nodes)
+    if (!j.axis_parametric) continue;
+    // The frame about the new axis: z the axis, x the old x made perpendicular to it.
+    const Eigen::Vector3d z = valueOf(j.axis_r).normalized();
+    Eigen::Vector3d x = j.frame.col(0) - z * z.dot(j.frame.col(0));
+    if (x.norm() < 1e-6) x = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    x = (x - z * z.dot(x)).normalized();
+    j.frame.col(0) = x;
+    j.frame.col(1) = z.cross(x);
+    j.frame.col(2) = z;
+  }
+  for (Node& n : nodes) {
     if (n.parametric) n.point = valueOf(n.point_r);
+    if (n.axis_parametric) n.axis = valueOf(n.axis_r).normalized();
+  }
   for (ConstraintRow& r : rows) {
     if (!r.parametric) continue;
     r.pa = valueOf(r.pa_r);

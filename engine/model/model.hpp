@@ -90,6 +90,11 @@ struct Node {
   // Data::node_point then holds it in the scalar type and `point` its current value).
   Real3 point_r;
   bool parametric = false;
+  // The axis as parameter expressions (axis_parametric: it depends on a parameter, a revolute or
+  // prismatic tree joint's; Data::node_axis then holds it, normalised, in the scalar type and
+  // `axis` its current value).
+  Real3 axis_r;
+  bool axis_parametric = false;
 };
 
 enum class JointType { Revolute, Prismatic, Cylindrical, Spherical, Universal, Free, Rigid };
@@ -102,6 +107,8 @@ struct Joint {
   Real3 point_r;                         // the point as given (parameter expressions allowed)
   bool parametric = false;               // the point depends on a parameter (a hardpoint)
   Eigen::Matrix3d frame = Eigen::Matrix3d::Identity();  // columns: joint x, y, z (z = axis)
+  Real3 axis_r;                          // the axis as given, when it depends on a parameter
+  bool axis_parametric = false;          // (revolute and prismatic tree joints only)
   bool cut = false;                      // closes a loop: becomes constraint equations
   std::vector<int> coords;               // coordinates (= nodes) of a tree joint
   std::vector<std::string> coord_names;

@@ -50,6 +50,10 @@ struct Data {
   // geometry. Not live: the double geometry serves, with products by constants only (what a
   // run that differentiates no hardpoint costs, as before hardpoints existed).
   std::vector<char> node_live, row_live, force_live;
+  // Joint axes that depend on parameters (Node::axis_parametric), normalised, and whether each is
+  // live in the same sense.
+  std::vector<Vec3<S>> node_axis;
+  std::vector<char> node_axis_live;
   std::vector<S> row_length;   // distance rows' lengths L (resolved once, like the masses)
   bool geometry_live = false;  // any node or constraint row live, or a live distance length
 

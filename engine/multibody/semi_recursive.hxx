@@ -125,13 +125,22 @@ void resolveConstants(Data<S>& d) {
       if (carriesDerivatives(v(i)) || value(v(i)) != model(i)) return true;
     return false;
   };
+  if (d.node_axis.size() != m.nodes.size()) d.node_axis.assign(m.nodes.size(), Vec3<S>::Zero());
+  d.node_axis_live.assign(m.nodes.size(), 0);
+  for (size_t i = 0; i < m.nodes.size(); ++i) {
+    if (!m.nodes[i].axis_parametric) continue;
+    using std::sqrt;
+    const Vec3<S> a = d.val(m.nodes[i].axis_r);
+    d.node_axis[i] = a / S(sqrt(a.dot(a)));
+    d.node_axis_live[i] = live(d.node_axis[i], m.nodes[i].axis);
+  }
   d.node_live.assign(m.nodes.size(), 0);
   d.row_live.assign(m.rows.size(), 0);
   d.force_live.assign(m.forces.size(), 0);
   d.geometry_live = false;
   for (size_t i = 0; i < m.nodes.size(); ++i) {
     d.node_live[i] = m.nodes[i].parametric && live(d.node_point[i], m.nodes[i].point);
-    d.geometry_live = d.geometry_live || d.node_live[i];
+    d.geometry_live = d.geometry_live || d.node_live[i] || d.node_axis_live[i];
   }
   if (d.row_length.size() != m.rows.size()) d.row_length.assign(m.rows.size(), S(0));
   for (size_t i = 0; i < m.rows.size(); ++i) {
@@ -176,6 +185,26 @@ void nodeFrames(Data<S>& d) {
     const size_t pk = root ? 0 : static_cast<size_t>(nd.parent);
     const Mat3<S> Rp = root ? Mat3<S>::Identity() : d.R[pk];
     const Vec3<S> pp = root ? Vec3<S>::Zero() : d.p[pk];
+    if (d.node_axis_live[k]) {
+      // An axis that depends on parameters (in the scalar type), about the point as loaded or
+      // its hardpoint.
+      const Vec3<S>& a = d.node_axis[k];
+      const Vec3<S> u = Rp * a;
+      const S& q = d.z(static_cast<Eigen::Index>(k));
+      if (nd.kind == Node::Kind::Revolute) {
+        const Mat3<S> Rot = rotationAbout<S>(a, q);
+        const Vec3<S> r = d.node_live[k] ? d.node_point[k] : Vec3<S>(S(nd.point.x()), S(nd.point.y()), S(nd.point.z()));
+        d.R[k] = Rp * Rot;
+        const Vec3<S> rg = Rp * r + pp;
+        d.p[k] = rg - d.R[k] * r;
+        d.b[k] << rg.cross(u), u;
+      } else {
+        d.R[k] = Rp;
+        d.p[k] = pp + u * q;
+        d.b[k] << u, Vec3<S>::Zero();
+      }
+      continue;
+    }
     const Vec3<S> u = timesConstant(Rp, nd.axis);  // joint axis in ground
     if (nd.kind == Node::Kind::Revolute && d.node_live[k]) {
       // The same about a hardpoint that depends on parameters (the point in the scalar type).

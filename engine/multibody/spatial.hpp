@@ -25,9 +25,10 @@ Mat3<S> skew(const Vec3<S>& a) {
   return m;
 }
 
-// Rotation by angle q about the unit axis a (Rodrigues).
-template <class S>
-Mat3<S> rotationAbout(const Vec3<double>& a, const S& q) {
+// Rotation by angle q about the unit axis a (Rodrigues): a constant axis (A = double) or one in
+// the scalar type (a joint axis that depends on parameters).
+template <class S, class A>
+Mat3<S> rotationAbout(const Vec3<A>& a, const S& q) {
   using std::cos;
   using std::sin;
   const S c = cos(q), s = sin(q);

@@ -6,6 +6,8 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <map>
 
 #include "engine/core/errors.hpp"
@@ -192,6 +194,28 @@ TEST(Hardpoints, TiltedAxisSensitivityMatchesFiniteDifferences) {
   EXPECT_NEAR(m.joints[0].frame.col(2).y(), std::sin(0.5), 1e-15);
   EXPECT_NEAR(m.joints[0].frame.col(0).dot(m.joints[0].frame.col(2)), 0.0, 1e-15);
   pendulumAgainstFiniteDifferences(file, "tilt", {"q.pivot.angle", "qd.pivot.angle", "pos.bob.z"}, 1e-5);
+}
+
+// A parametric axis that a parameter value makes the zero vector is refused with the joint's path,
+// at load (--set) and when an optimizer or a sweep sets the value.
+TEST(Hardpoints, ZeroParametricAxisIsRefused) {
+  const std::string file = testing::TempDir() + "zero-axis-pendulum.json";
+  std::ofstream(file) << R"({"name": "p", "gravity": [0, -9.81, 0],
+    "parameters": {"a": {"value": 1.0, "unit": "-", "description": "axis scale"}},
+    "bodies": [{"name": "bob", "mass": 1, "com": [1, 0, 0], "inertia": [0.01, 0.01, 0.01, 0, 0, 0]}],
+    "joints": [{"name": "pivot", "type": "revolute", "parent": "ground", "child": "bob", "point": [0, 0, 0],
+                "axis": [0, 0, "$a"]}]})";
+  Model m = loadModel(file);
+  m.setParameter(m.findParameter("a"), 2.0);  // any non-zero length: the axis is normalised
+  EXPECT_NEAR(m.nodes[0].axis.z(), 1.0, 1e-15);
+  try {
+    m.setParameter(m.findParameter("a"), 0.0);
+    ADD_FAILURE() << "a zero axis was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/joints/0/axis"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(loadModel(file, {{"a", 0.0}}), InputError);
+  std::remove(file.c_str());
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -1,5 +1,6 @@
 #include "engine/model/model.hpp"
 
+#include "engine/core/errors.hpp"
 #include "engine/model/time_function.hpp"
 
 #include <cmath>
@@ -84,11 +85,16 @@ bool Model::hasParametricGeometry() const {
 }
 
 void Model::refreshGeometry() {
-  for (Joint& j : joints) {
+  for (size_t i = 0; i < joints.size(); ++i) {
+    Joint& j = joints[i];
     if (j.parametric) j.point = valueOf(j.point_r);
     if (!j.axis_parametric) continue;
     // The frame about the new axis: z the axis, x the old x made perpendicular to it.
-    const Eigen::Vector3d z = valueOf(j.axis_r).normalized();
+    const Eigen::Vector3d a = valueOf(j.axis_r);
+    if (!(a.norm() > 1e-12))
+      throw InputError(file, "/joints/" + std::to_string(i) + "/axis",
+                       "the axis of joint \"" + j.name + "\" is the zero vector at the parameters' current values");
+    const Eigen::Vector3d z = a.normalized();
     Eigen::Vector3d x = j.frame.col(0) - z * z.dot(j.frame.col(0));
     if (x.norm() < 1e-6) x = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
     x = (x - z * z.dot(x)).normalized();

@@ -19,6 +19,24 @@
 namespace camber::app {
 namespace {
 
+// The characteristics of a KinematicsPoint in the CSV files' column order, with their units.
+const std::vector<std::string> kFieldNames = {"steer", "camber", "half_track", "contact_x", "roll_centre", "dsteer_dtravel",
+                                              "dcamber_dtravel", "dx_dtravel", "kingpin", "caster", "kingpin_offset"};
+const std::vector<std::string> kFieldUnits = {"rad", "rad", "m", "m", "m", "rad/m", "rad/m", "m/m", "rad", "rad", "m"};
+std::vector<double> fields(const KinematicsPoint& p) {
+  return {p.steer, p.camber, p.half_track, p.contact_x, p.roll_centre, p.dsteer_dtravel, p.dcamber_dtravel,
+          p.dx_dtravel, p.kingpin, p.caster, p.kingpin_offset};
+}
+// Column names and units: `lead` columns first, then the characteristics, their units followed
+// by `per` (the derivatives' "/(parameter unit)").
+void columns(std::vector<std::string> lead_names, std::vector<std::string> lead_units, const std::string& per,
+             std::vector<std::string>& names, std::vector<std::string>& units) {
+  names = std::move(lead_names);
+  units = std::move(lead_units);
+  names.insert(names.end(), kFieldNames.begin(), kFieldNames.end());
+  for (const std::string& u : kFieldUnits) units.push_back(u + per);
+}
+
 // The derivatives at the design position: per millimetre of the parameter when it is a length
 // (a hardpoint), per milliradian of an angle (an axis inclination), else per unit.
 void printDerivatives(const Model& m, const KinematicsResult& r, const std::string& csv) {
@@ -40,21 +58,16 @@ void printDerivatives(const Model& m, const KinematicsResult& r, const std::stri
   std::printf("  (toe and camber at design height do not move: every point is given there; a hardpoint changes the slopes "
               "and the axis)\n");
   if (csv.empty()) return;
-  const std::vector<std::string> names = {"parameter", "steer", "camber", "half_track", "contact_x", "roll_centre",
-                                          "dsteer_dtravel", "dcamber_dtravel", "dx_dtravel", "kingpin", "caster", "kingpin_offset"};
   // Per unit of the row's parameter (m for a hardpoint): "rad/(parameter unit)".
-  std::vector<std::string> units = {"", "rad/(parameter unit)", "rad/(parameter unit)", "m/(parameter unit)",
-                                    "m/(parameter unit)", "m/(parameter unit)", "rad/m/(parameter unit)",
-                                    "rad/m/(parameter unit)", "m/m/(parameter unit)", "rad/(parameter unit)",
-                                    "rad/(parameter unit)", "m/(parameter unit)"};
+  std::vector<std::string> names, units;
+  columns({"parameter"}, {""}, "/(parameter unit)", names, units);
   writeFileAtomically(csv, [&](std::ostream& os) {
     for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
     os << "\n";
     for (size_t j = 0; j < r.params.size(); ++j) {
       const KinematicsPoint& d = r.derivatives[j];
       std::string row = m.parameters[static_cast<size_t>(r.params[j])].name;
-      for (double v : {d.steer, d.camber, d.half_track, d.contact_x, d.roll_centre, d.dsteer_dtravel, d.dcamber_dtravel,
-                       d.dx_dtravel, d.kingpin, d.caster, d.kingpin_offset}) {
+      for (double v : fields(d)) {
         row += ',';
         appendCsvNumber(row, v, 10);
       }
@@ -67,13 +80,9 @@ void printDerivatives(const Model& m, const KinematicsResult& r, const std::stri
 
 // The derivatives along the curve at fixed travel: a row per parameter and sweep point.
 void writeCurveDerivatives(const Model& m, const KinematicsResult& r, const std::string& csv) {
-  const std::vector<std::string> names = {"parameter", "q", "travel", "dq", "steer", "camber", "half_track", "contact_x",
-                                          "roll_centre", "dsteer_dtravel", "dcamber_dtravel", "dx_dtravel", "kingpin", "caster",
-                                          "kingpin_offset"};
   const std::string per = "/(parameter unit)";
-  const std::vector<std::string> units = {"", r.coordinate_unit, "m", r.coordinate_unit + per, "rad" + per, "rad" + per,
-                                          "m" + per, "m" + per, "m" + per, "rad/m" + per, "rad/m" + per, "m/m" + per,
-                                          "rad" + per, "rad" + per, "m" + per};
+  std::vector<std::string> names, units;
+  columns({"parameter", "q", "travel", "dq"}, {"", r.coordinate_unit, "m", r.coordinate_unit + per}, per, names, units);
   writeFileAtomically(csv, [&](std::ostream& os) {
     for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
     os << "\n";
@@ -82,8 +91,10 @@ void writeCurveDerivatives(const Model& m, const KinematicsResult& r, const std:
         const KinematicsPoint& p = r.points[i];
         const KinematicsPoint& d = r.curve_derivatives[j][i];
         std::string row = m.parameters[static_cast<size_t>(r.params[j])].name;
-        for (double v : {p.q, p.travel, d.q, d.steer, d.camber, d.half_track, d.contact_x, d.roll_centre, d.dsteer_dtravel,
-                         d.dcamber_dtravel, d.dx_dtravel, d.kingpin, d.caster, d.kingpin_offset}) {
+        std::vector<double> values = {p.q, p.travel, d.q};
+        const std::vector<double> f = fields(d);
+        values.insert(values.end(), f.begin(), f.end());
+        for (double v : values) {
           row += ',';
           appendCsvNumber(row, v + 0.0, 10);  // + 0.0: no "-0" where a derivative vanishes
         }
@@ -165,18 +176,18 @@ void registerKinematics(CLI::App& app) {
     if (!r.params.empty()) printDerivatives(m, r, derivatives_out);
     if (!curve_out.empty()) writeCurveDerivatives(m, r, curve_out);
     if (out.empty()) return;
-    const std::vector<std::string> names = {"q", "travel", "steer", "camber", "half_track", "contact_x", "roll_centre",
-                                            "dsteer_dtravel", "dcamber_dtravel", "dx_dtravel", "kingpin", "caster", "kingpin_offset"};
-    const std::vector<std::string> units = {r.coordinate_unit, "m", "rad", "rad", "m", "m", "m", "rad/m", "rad/m",
-                                            "m/m", "rad", "rad", "m"};
+    std::vector<std::string> names, units;
+    columns({"q", "travel"}, {r.coordinate_unit, "m"}, "", names, units);
     writeFileAtomically(out, [&](std::ostream& os) {
       for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
       os << "\n";
       for (const KinematicsPoint& p : r.points) {
         std::string row;
-        for (double v : {p.q, p.travel, p.steer, p.camber, p.half_track, p.contact_x, p.roll_centre, p.dsteer_dtravel,
-                         p.dcamber_dtravel, p.dx_dtravel, p.kingpin, p.caster, p.kingpin_offset}) {
-          if (!row.empty()) row += ',';
+        appendCsvNumber(row, p.q, 10);
+        row += ',';
+        appendCsvNumber(row, p.travel, 10);
+        for (double v : fields(p)) {
+          row += ',';
           appendCsvNumber(row, v, 10);
         }
         os << row << "\n";

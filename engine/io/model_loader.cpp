@@ -373,21 +373,10 @@ class Builder {
     Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
     if (j.has("axis")) z = j["axis"].unitVec3(m);
     else if (needs_axis) j.fail("missing required member \"axis\"");
-    Eigen::Vector3d x;
-    if (j.has("x_axis")) {
-      x = j["x_axis"].unitVec3(m);
-      x = x - z * z.dot(x);
-      if (x.norm() < 1e-6) j["x_axis"].fail("x_axis must not be parallel to axis");
-    } else {
-      x = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-      x = x - z * z.dot(x);
-    }
-    x.normalize();
-    Eigen::Matrix3d F;
-    F.col(0) = x;
-    F.col(1) = z.cross(x);
-    F.col(2) = z;
-    return F;
+    if (!j.has("x_axis")) return jointFrameAbout(z);
+    const Eigen::Vector3d x = j["x_axis"].unitVec3(m);
+    if ((x - z * z.dot(x)).norm() < 1e-6) j["x_axis"].fail("x_axis must not be parallel to axis");
+    return jointFrameAbout(z, &x);
   }
 
   void joints() {

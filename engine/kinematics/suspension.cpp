@@ -251,8 +251,7 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
       solveVelocity(f);
       return measure(f, w);
     };
-    Fwd zk(z_ref(k));
-    zk.derivatives().setZero();
+    Fwd zk(z_ref(k));  // no derivatives: the swept coordinate held
     const PointValues<Fwd> v = pass(z_ref, zk, "at the design position");
     for (size_t j = 0; j < nc; ++j) {
       const Eigen::Index jj = static_cast<Eigen::Index>(j);
@@ -266,12 +265,11 @@ KinematicsResult suspensionKinematics(const Model& m, const KinematicsOptions& o
     for (size_t i = 0; i < z_points.size(); ++i) {
       const double q = out.points[i].q;
       const std::string where = "at " + o.coordinate + " = " + formatNumber(q) + " " + out.coordinate_unit;
-      zk = Fwd(q);
-      zk.derivatives().setZero();
-      const PointValues<Fwd> held = pass(z_points[i], zk, where);
       if (!(dtravel_dq[i] != 0))
         throw NumericalError(0.0, "the travel does not move with the swept coordinate " + where +
                                       ": no derivative at fixed travel there");
+      zk = Fwd(q);
+      const PointValues<Fwd> held = pass(z_points[i], zk, where);
       zk.derivatives() = -held.travel_abs.derivatives() / dtravel_dq[i];
       const PointValues<Fwd> at = pass(z_points[i], zk, where);
       for (size_t j = 0; j < nc; ++j) {

@@ -74,6 +74,21 @@ double Model::valueOf(const Real& r) const {
 
 Eigen::Vector3d Model::valueOf(const Real3& r) const { return {valueOf(r[0]), valueOf(r[1]), valueOf(r[2])}; }
 
+Eigen::Matrix3d jointFrameAbout(const Eigen::Vector3d& z, const Eigen::Vector3d* x_hint) {
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();
+  if (x_hint) x = *x_hint - z * z.dot(*x_hint);
+  if (!(x.norm() >= 1e-6)) {
+    x = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    x = x - z * z.dot(x);
+  }
+  x.normalize();
+  Eigen::Matrix3d F;
+  F.col(0) = x;
+  F.col(1) = z.cross(x);
+  F.col(2) = z;
+  return F;
+}
+
 bool Model::hasParametricGeometry() const {
   for (const Joint& j : joints)
     if (j.parametric || j.axis_parametric) return true;
@@ -89,22 +104,18 @@ void Model::refreshGeometry() {
     Joint& j = joints[i];
     if (j.parametric) j.point = valueOf(j.point_r);
     if (!j.axis_parametric) continue;
-    // The frame about the new axis: z the axis, x the old x made perpendicular to it.
+    // The frame about the new axis, its x the old one made perpendicular to it.
     const Eigen::Vector3d a = valueOf(j.axis_r);
     if (!(a.norm() > 1e-12))
       throw InputError(file, "/joints/" + std::to_string(i) + "/axis",
                        "the axis of joint \"" + j.name + "\" is the zero vector at the parameters' current values");
-    const Eigen::Vector3d z = a.normalized();
-    Eigen::Vector3d x = j.frame.col(0) - z * z.dot(j.frame.col(0));
-    if (x.norm() < 1e-6) x = std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    x = (x - z * z.dot(x)).normalized();
-    j.frame.col(0) = x;
-    j.frame.col(1) = z.cross(x);
-    j.frame.col(2) = z;
+    const Eigen::Vector3d x = j.frame.col(0);
+    j.frame = jointFrameAbout(a.normalized(), &x);
   }
   for (Node& n : nodes) {
     if (n.parametric) n.point = valueOf(n.point_r);
-    if (n.axis_parametric) n.axis = valueOf(n.axis_r).normalized();
+    // A revolute or prismatic joint's one mobility is about its frame's z.
+    if (n.axis_parametric) n.axis = joints[static_cast<size_t>(n.joint)].frame.col(2);
   }
   for (ConstraintRow& r : rows) {
     if (!r.parametric) continue;

@@ -115,6 +115,11 @@ struct Joint {
   std::vector<Real> initial, initial_rate;
 };
 
+// A joint frame (columns x, y, z) about the unit axis z: x is `x_hint` made perpendicular to z,
+// or, without a usable hint (none, or within 1e-6 of parallel to z), ground X (ground Y when
+// |z · X| ≥ 0.9) made perpendicular; y = z × x.
+Eigen::Matrix3d jointFrameAbout(const Eigen::Vector3d& z, const Eigen::Vector3d* x_hint = nullptr);
+
 // A geometric constraint primitive between tree nodes (a, b, c; -1 = ground). Every loop
 // closure is a set of these rows.
 struct ConstraintRow {

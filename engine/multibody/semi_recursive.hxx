@@ -185,16 +185,14 @@ void nodeFrames(Data<S>& d) {
     const size_t pk = root ? 0 : static_cast<size_t>(nd.parent);
     const Mat3<S> Rp = root ? Mat3<S>::Identity() : d.R[pk];
     const Vec3<S> pp = root ? Vec3<S>::Zero() : d.p[pk];
-    if (d.node_axis_live[k]) {
-      // An axis that depends on parameters (in the scalar type), about the point as loaded or
-      // its hardpoint.
-      const Vec3<S>& a = d.node_axis[k];
+    const S& q = d.z(static_cast<Eigen::Index>(k));
+    if (d.node_axis_live[k] || (nd.kind == Node::Kind::Revolute && d.node_live[k])) {
+      // An axis or a point that depends on parameters (a hardpoint): both in the scalar type.
+      const Vec3<S> a = d.node_axis_live[k] ? d.node_axis[k] : Vec3<S>(cast<S>(nd.axis));
       const Vec3<S> u = Rp * a;
-      const S& q = d.z(static_cast<Eigen::Index>(k));
       if (nd.kind == Node::Kind::Revolute) {
-        const Mat3<S> Rot = rotationAbout<S>(a, q);
-        const Vec3<S> r = d.node_live[k] ? d.node_point[k] : Vec3<S>(S(nd.point.x()), S(nd.point.y()), S(nd.point.z()));
-        d.R[k] = Rp * Rot;
+        const Vec3<S> r = d.node_live[k] ? d.node_point[k] : Vec3<S>(cast<S>(nd.point));
+        d.R[k] = Rp * rotationAbout<S>(a, q);
         const Vec3<S> rg = Rp * r + pp;
         d.p[k] = rg - d.R[k] * r;
         d.b[k] << rg.cross(u), u;
@@ -206,17 +204,9 @@ void nodeFrames(Data<S>& d) {
       continue;
     }
     const Vec3<S> u = timesConstant(Rp, nd.axis);  // joint axis in ground
-    if (nd.kind == Node::Kind::Revolute && d.node_live[k]) {
-      // The same about a hardpoint that depends on parameters (the point in the scalar type).
-      const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
-      const Vec3<S>& r = d.node_point[k];
-      d.R[k] = Rp * Rot;
-      const Vec3<S> rg = Rp * r + pp;
-      d.p[k] = rg - d.R[k] * r;
-      d.b[k] << rg.cross(u), u;
-    } else if (nd.kind == Node::Kind::Revolute) {
+    if (nd.kind == Node::Kind::Revolute) {
       // Rotation about the axis through `point`: x_parent = Rot (x - r) + r.
-      const Mat3<S> Rot = rotationAbout<S>(nd.axis, d.z(static_cast<Eigen::Index>(k)));
+      const Mat3<S> Rot = rotationAbout<S>(nd.axis, q);
       const Eigen::Vector3d& r = nd.point;
       d.R[k] = Rp * Rot;
       const Vec3<S> rg = timesConstant(Rp, r) + pp;  // the joint point in ground
@@ -224,7 +214,7 @@ void nodeFrames(Data<S>& d) {
       d.b[k] << rg.cross(u), u;  // b = [r × u; u]
     } else {
       d.R[k] = Rp;
-      d.p[k] = pp + u * d.z(static_cast<Eigen::Index>(k));
+      d.p[k] = pp + u * q;
       d.b[k] << u, Vec3<S>::Zero();  // b = [u; 0]
     }
   }

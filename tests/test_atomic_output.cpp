@@ -222,7 +222,7 @@ TEST(CsvNumbers, FastPathPrintsExactlyWhatToCharsPrints) {
   };
   std::mt19937_64 rng(20261220);
   std::uniform_real_distribution<double> unit(1.0, 10.0);
-  std::uniform_int_distribution<int> expo(-40, 40);
+  std::uniform_int_distribution<int> expo(-75, 75);  // past the fast path's |k| ≤ 66
   for (int digits : {1, 3, 6, 10, 12, 15}) {
     for (int i = 0; i < 200000; ++i) {
       const double v = unit(rng) * std::pow(10.0, expo(rng));

@@ -291,7 +291,7 @@ TEST(Scalars, AdolcClosedLoopMatchesDouble) {
   EXPECT_NEAR(a.zdd_i(0).getValue(), d.zdd_i(0), 1e-9 * (1 + std::abs(d.zdd_i(0))));
   // Dependent coordinates: dz_d/dz_i from AD equals -Φ_d⁻¹ Φ_i (column of R).
   for (size_t j = 0; j < d.part.dep.size(); ++j)
-    EXPECT_NEAR(a.z(d.part.dep[j]).getADValue(0), d.Rt(d.part.dep[j], 0), 1e-9);
+    EXPECT_NEAR(a.z(d.part.dep[j]).getADValue(0), d.RtT(0, d.part.dep[j]), 1e-9);
 }
 
 // Eigen's triangular solve skips right-hand-side entries that compare equal to zero; with
@@ -352,8 +352,8 @@ MatX<double> permutedBlocks(const std::vector<int>& sizes, unsigned seed) {
 // right-hand sides, transposed) to rounding, the condition estimate against the exact 1-norm
 // condition, over several block patterns; a matrix without blocks and a singular pattern stay whole.
 TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
-  // (Solves are our substitution on Eigen's factors in double: against Eigen's own solve, also past the
-  // 64 unknowns of its stack buffer.)
+  // (Factors and solves are our own in double: against Eigen's LU of the whole matrix, also for
+  // blocks past 16 unknowns, where Eigen's LU is blocked.)
   const std::vector<std::vector<int>> patterns = {{5, 6, 5, 5}, {1, 1, 3}, {2, 7}, {4, 4, 4, 4, 4}, {9}, {70, 3}, {80}};
   for (size_t c = 0; c < patterns.size(); ++c) {
     const MatX<double> a = permutedBlocks(patterns[c], 11u + static_cast<unsigned>(c));
@@ -366,6 +366,9 @@ TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
     const MatX<double> B = MatX<double>::Random(n, 4);
     const double scale = whole.inverse().cwiseAbs().colwise().sum().maxCoeff() * 10;
     EXPECT_LT((lu.solve(b) - whole.solve(b)).norm(), 1e-13 * scale) << c;
+    VecX<double> x = b;
+    lu.solveInPlace(x);
+    EXPECT_EQ(x, lu.solve(b)) << c;  // the same substitution in place
     EXPECT_LT((lu.solve(B) - whole.solve(B)).norm(), 1e-13 * scale) << c;
     const VecX<double> yt = whole.transpose().solve(b);
     EXPECT_LT((lu.solveTransposed(b) - yt).norm(), 1e-13 * scale) << c;

@@ -31,7 +31,7 @@ std::vector<LinearMode> linearModes(Data<double>& d, const SolverOptions& so, do
   const Model& m = *d.model;
   const size_t ni = d.part.indep.size();
   using C = std::complex<double>;
-  const Eigen::MatrixXcd Rt = d.Rt.cast<C>();
+  const Eigen::MatrixXcd Rt = d.RtT.transpose().cast<C>();
   std::vector<LinearMode> out;
   for (Eigen::Index k = 0; k < es.eigenvalues().size(); ++k) {
     const C lam = es.eigenvalues()(k);

@@ -41,8 +41,8 @@ void MultibodyOde::predict(double t, const double* y) {
       if (dz != 0.0)
         for (Eigen::Index j = 0; j < nr; ++j) r(j) += d_.phi_z(rows[static_cast<size_t>(j)], ind[i]) * dz;
     }
-    const VecX<double> dzd = d_.lu_dep.solve(r);
-    for (size_t j = 0; j < dep.size(); ++j) d_.z(dep[j]) -= dzd(static_cast<Eigen::Index>(j));
+    d_.lu_dep.solveInPlace(r);
+    for (size_t j = 0; j < dep.size(); ++j) d_.z(dep[j]) -= r(static_cast<Eigen::Index>(j));
   } else if (have_zdd_acc_) {
     // Second order when the accepted state's accelerations are known (the corrector's last
     // evaluation at the step's end computed them): one correction instead of two.
@@ -210,7 +210,7 @@ const Channel* SimulationResult::find(const std::string& name) const {
   return nullptr;
 }
 
-ChannelRecorder::ChannelRecorder(const Model& m) : m_(&m) {}
+ChannelRecorder::ChannelRecorder(const Model& m, size_t samples) : m_(&m), samples_(samples) {}
 
 
 // Every channel in a fixed order: add(name, unit, value) with `name` a callable that builds the
@@ -269,7 +269,10 @@ void ChannelRecorder::record(const Data<double>& d, std::vector<Channel>& out) c
   std::vector<Channel> named;
   vals_.clear();
   visit(d, [&](auto&& name, const char* unit, double v) {
-    if (first) named.push_back(Channel{name(), unit, {}});
+    if (first) {
+      named.push_back(Channel{name(), unit, {}});
+      named.back().values.reserve(samples_);
+    }
     vals_.push_back(v);
   });
   const std::vector<Channel>& names = first ? named : out;
@@ -336,7 +339,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
       hooks ? hooks->makeOde(d, opt.solver) : std::make_unique<MultibodyOde>(d, opt.solver);
   MultibodyOde& ode = *ode_ptr;
   ode.setStructuredJacobian(opt.structured_jacobian);
-  ChannelRecorder rec(m);
+  ChannelRecorder rec(m, static_cast<size_t>(samples));
   // Initial output (positions and velocities consistent after assembly).
   ode.evaluate(opt.t_start, [&] { std::vector<double> y; ode.stateVector(y); return y; }().data());
   rec.record(d, res.channels);

@@ -146,12 +146,16 @@ struct SimulationResult {
 // Channels for the current state of `d` (kinematics done): appended to `out` on first call.
 class ChannelRecorder {
  public:
-  explicit ChannelRecorder(const Model& m);
+  // `samples`: how many samples the run will record (each channel's storage is reserved for
+  // them at the first sample: growing ~290 vectors sample by sample copied them and faulted
+  // their pages in, 3 % of a coach run's CPU time).
+  explicit ChannelRecorder(const Model& m, size_t samples = 0);
   void record(const Data<double>& d, std::vector<Channel>& out) const;
 
  private:
   template <class Add> void visit(const Data<double>& d, Add&& add) const;
   const Model* m_;
+  size_t samples_ = 0;
   mutable std::vector<double> vals_;  // one sample's values (kept: no allocation per sample)
 };
 

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <iomanip>
 #include <nlohmann/json.hpp>
@@ -36,25 +37,46 @@ namespace {
 constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
-// The %.*g form of v with `digits` significant digits, when it can be decided from one correctly
-// rounded scaling: m = |v| 10^k with 10^|k| exact (|k| ≤ 22), so m is within half an ulp of the
-// exact a·10^k; rounding is monotonic, so m's fraction above (below) one half means the exact
-// value's is too. Only a fraction of one half (and, as a margin, within a few ulps of it) is
-// left undecided: then false, and the caller takes std::to_chars.
+// a · 10^k for |k| ≤ 66 by at most three products (or quotients) with exact powers of ten
+// (10^j, j ≤ 22): within 1.5 ulp of the exact value.
+double scaled(double a, int k) {
+  double m = a;
+  if (k >= 0) {
+    for (; k > 22; k -= 22) m *= 1e22;
+    return m * kPow10[k];
+  }
+  for (; k < -22; k += 22) m /= 1e22;
+  return m / kPow10[-k];
+}
+
+// The %.*g form of v with `digits` significant digits, when it can be decided from a scaling
+// m = |v| 10^k that is within 1.5 ulp of the exact a·10^k (|k| ≤ 66: values from about 1e-55 to
+// 1e66 at 12 digits; the sensitivities a run writes reach 1e-30): rounding to the nearest
+// integer is monotonic, so m's fraction above (below) one half by more than its error means the
+// exact value's is too. Only a fraction within a few ulps of one half is left undecided: then
+// false, and the caller takes std::to_chars.
 // Some 6 times fewer instructions than libstdc++'s to_chars with a precision (a coach run
 // writes 175 000 numbers; they were 13 % of `camber simulate`). Identical output: a test
 // compares the two over millions of values and every near-tie.
 bool appendFast(std::string& row, double v, int digits) {
-  if (digits < 1 || digits > 12 || !std::isfinite(v) || v == 0.0) return false;
+  if (digits < 1 || digits > 12 || !std::isfinite(v)) return false;
+  if (v == 0.0) {
+    row += std::signbit(v) ? "-0" : "0";
+    return true;
+  }
   const double a = std::fabs(v);
-  // floor(log2 a) · log10(2) is floor(log10 a) or one less.
-  int e = static_cast<int>(std::floor(std::ilogb(a) * 0.30102999566398120));
+  // floor(log10 a) is floor(e2 · log10 2) or one more, e2 the binary exponent (from the bits:
+  // a subnormal's is below the range of k anyway); 1233 / 4096 is log10 2 to 5e-6.
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &a, sizeof bits);
+  const int e2 = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  int e = (e2 * 1233) >> 12;
   double m = 0;
   for (int pass = 0;; ++pass) {
     if (pass == 3) return false;
     const int k = digits - 1 - e;
-    if (k > 22 || k < -22) return false;
-    m = k >= 0 ? a * kPow10[k] : a / kPow10[-k];
+    if (k > 66 || k < -66) return false;
+    m = scaled(a, k);
     if (m >= kPow10[digits]) {
       ++e;
     } else if (m < kPow10[digits - 1]) {
@@ -63,24 +85,39 @@ bool appendFast(std::string& row, double v, int digits) {
       break;
     }
   }
-  const double f = std::floor(m), frac = m - f;
+  std::uint64_t n = static_cast<std::uint64_t>(m);  // m < 1e12: exact floor
+  const double frac = m - static_cast<double>(n);
   if (std::fabs(frac - 0.5) <= 4.0 * m * std::numeric_limits<double>::epsilon()) return false;
-  std::uint64_t n = static_cast<std::uint64_t>(f) + (frac > 0.5 ? 1u : 0u);
-  std::uint64_t top = 1;
-  for (int i = 0; i < digits; ++i) top *= 10;
-  if (n == top) {
+  if (frac > 0.5) ++n;
+  if (n == static_cast<std::uint64_t>(kPow10[digits])) {
     n /= 10;
     ++e;
   }
-  char dg[16];
-  for (int i = digits - 1; i >= 0; --i) {
-    dg[i] = static_cast<char>('0' + n % 10);
-    n /= 10;
+  // The digits, two at a time from a table, in two independent halves of six (a chain of twelve
+  // divisions by ten was most of the time).
+  static constexpr char kPairs[] =
+      "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+      "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+      "8081828384858687888990919293949596979899";
+  char dg[12];
+  {
+    std::uint64_t x = n * static_cast<std::uint64_t>(kPow10[12 - digits]);  // 12 digits, left-aligned
+    const std::uint32_t hi = static_cast<std::uint32_t>(x / 1000000), lo = static_cast<std::uint32_t>(x % 1000000);
+    auto six = [&](std::uint32_t w, char* out) {
+      const std::uint32_t p0 = w / 10000, r = w % 10000, p1 = r / 100, p2 = r % 100;
+      std::memcpy(out, kPairs + 2 * p0, 2);
+      std::memcpy(out + 2, kPairs + 2 * p1, 2);
+      std::memcpy(out + 4, kPairs + 2 * p2, 2);
+    };
+    six(hi, dg);
+    six(lo, dg + 6);
   }
   int len = digits;
   while (len > 1 && dg[len - 1] == '0') --len;
-  char out[40];  // sign, 12 digits, point, up to 4 leading zeros or an exponent
-  char* o = out;
+  const size_t at = row.size();
+  row.resize(at + 40);  // sign, 12 digits, point, up to 4 leading zeros or an exponent
+  char* const o0 = row.data() + at;
+  char* o = o0;
   if (v < 0) *o++ = '-';
   if (e >= -4 && e < digits) {
     if (e >= 0) {
@@ -103,11 +140,11 @@ bool appendFast(std::string& row, double v, int digits) {
     }
     *o++ = 'e';
     *o++ = e < 0 ? '-' : '+';
-    const int x = e < 0 ? -e : e;  // |e| < 100 here (|k| ≤ 22)
+    const int x = e < 0 ? -e : e;  // |e| < 100 here (|k| ≤ 66)
     *o++ = static_cast<char>('0' + x / 10);
     *o++ = static_cast<char>('0' + x % 10);
   }
-  row.append(out, static_cast<size_t>(o - out));
+  row.resize(at + static_cast<size_t>(o - o0));
   return true;
 }
 

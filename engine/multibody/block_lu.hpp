@@ -3,18 +3,24 @@
 // no dependent coordinate. A vehicle's loops fall into such sets (the coach's 21 x 21 Φ_d is
 // block diagonal after a permutation), and a partial-pivoting LU of each block gives the same
 // factors as one of the whole matrix (pivoting never mixes blocks whose other entries are zero)
-// at a fraction of the cost: Eigen factors
-// matrices above 16 x 16 blocked, with general-matrix kernels sized for far larger problems
-// (a 21 x 21 LU cost 32 k instructions, its 16-column solve 60 k).
+// at a fraction of the cost.
 //
 // The blocks are found from the entries' values (exact zeros) and kept while the entries between
 // them stay zero, so every configuration is factored exactly; a matrix found irreducible is kept
 // whole while its nonzero entries stay nonzero. The coach's front (both double wishbones and the
 // steering linkage) and rear (the axle's links) are blocks of 11 and 10. AD scalars keep one
 // block: an entry whose value is zero may carry a nonzero derivative.
+//
+// In double each block is factored by our own partial-pivoting LU (the right-looking algorithm
+// of Eigen's unblocked LU, with its choice of pivots, without the dynamic-size expression
+// overhead that made Eigen's 10 x 10 factorisation 6.5 k instructions; tests/test_formulation.cpp
+// compares the solves with Eigen's). Eigen's PartialPivLU of a block is made only
+// for the condition estimate (rcond), on demand, once per accepted step at most. AD scalars use
+// Eigen's PartialPivLU of the whole matrix.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -28,39 +34,49 @@ template <class S>
 class BlockLU {
  public:
   using Mat = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+  static constexpr bool kDouble = std::is_same_v<S, double>;
 
-  void compute(const Mat& a) {
+  void compute(const Mat& m) {
+    if (m.rows() != m.cols()) throw std::invalid_argument("BlockLU: the matrix is not square");
+    computeFrom(m.rows(), [&m](Eigen::Index i, Eigen::Index j) -> const S& { return m(i, j); });
+  }
+
+  // The n × n matrix of entries a(i, j) (a callable returning const S&): the dependent block
+  // of Φ_z straight from Φ_z, without a copy.
+  template <class Get>
+  void computeFrom(Eigen::Index n, const Get& a) {
     // The blocks of the last factorisation stay valid while every entry between two of them is
     // zero (a finer split would be exact too, a coarser one is needed otherwise).
     // A matrix found irreducible stays so while its nonzero entries stay nonzero.
-    const bool sized = a.rows() == n_ && a.cols() == n_ && n_ > 0;
+    const bool sized = n == n_ && n_ > 0;
     const bool same = sized && !single_ && stillSplit(a);
     const bool whole = sized && single_ && stillWhole(a);
-    n_ = a.rows();
-    if (!same) blocks_.clear();
+    n_ = n;
+    if (static_cast<Eigen::Index>(all_.size()) != n_) {
+      all_.resize(static_cast<size_t>(n_));
+      std::iota(all_.begin(), all_.end(), Eigen::Index(0));
+    }
+    if (!same && !whole) blocks_.clear();  // (whole, double: blocks_ holds the single block)
     if (whole || (!same && !split(a))) {
-      whole_.compute(a);
       single_ = true;
-      if (static_cast<Eigen::Index>(all_.size()) != n_) {
-        all_.resize(static_cast<size_t>(n_));
-        std::iota(all_.begin(), all_.end(), Eigen::Index(0));
+      if constexpr (kDouble) {
+        // One block of every row and column, factored as the blocks are.
+        if (blocks_.size() != 1) {
+          blocks_.assign(1, Block{});
+          blocks_[0].rows = all_;
+          blocks_[0].cols = all_;
+        }
+        factorBlock(blocks_[0], a);
+      } else {
+        Mat full(n, n);
+        for (Eigen::Index j = 0; j < n; ++j)
+          for (Eigen::Index i = 0; i < n; ++i) full(i, j) = a(i, j);
+        whole_.compute(full);
       }
       return;
     }
     single_ = false;
-    for (Block& b : blocks_) {
-      const Eigen::Index m = static_cast<Eigen::Index>(b.rows.size());
-      b.a.resize(m, m);
-      for (Eigen::Index i = 0; i < m; ++i)
-        for (Eigen::Index j = 0; j < m; ++j) b.a(i, j) = a(b.rows[static_cast<size_t>(i)], b.cols[static_cast<size_t>(j)]);
-      b.norm1 = 0;
-      for (Eigen::Index j = 0; j < m; ++j) {
-        double s = 0;
-        for (Eigen::Index i = 0; i < m; ++i) s += std::abs(value(b.a(i, j)));
-        b.norm1 = std::max(b.norm1, s);
-      }
-      b.lu.compute(b.a);
-    }
+    for (Block& b : blocks_) factorBlock(b, a);
   }
 
   Eigen::Index rows() const { return n_; }
@@ -75,13 +91,35 @@ class BlockLU {
   // its unknowns in blockCols order.
   template <class Derived>
   typename Derived::PlainObject solveBlock(int k, const Eigen::MatrixBase<Derived>& r) const {
-    const Eigen::PartialPivLU<Mat>& lu = single_ ? whole_ : blocks_[static_cast<size_t>(k)].lu;
-    if constexpr (std::is_same_v<S, double>) {
+    if constexpr (kDouble) {
       typename Derived::PlainObject x = r;
-      solveInPlace(lu, x.data(), x.rows(), x.cols(), x.rows());
+      solveInPlace(blocks_[static_cast<size_t>(k)], x.data(), x.rows(), x.cols(), x.rows());
       return x;
     } else {
-      return lu.solve(r);
+      (void)k;
+      return whole_.solve(r);
+    }
+  }
+
+  // x ← A_k⁻¹ x for block k, in place (double).
+  void solveBlockInPlace(int k, Eigen::MatrixXd& x) const {
+    solveInPlace(blocks_[static_cast<size_t>(k)], x.data(), x.rows(), x.cols(), x.rows());
+  }
+
+  // x ← A⁻¹ x for one right-hand side, without allocation (double).
+  void solveInPlace(Eigen::VectorXd& x) const {
+    scratch_.resize(static_cast<size_t>(n_));
+    size_t at = 0;
+    for (const Block& bl : blocks_) {  // each block's equations, in its order
+      double* y = scratch_.data() + at;
+      for (size_t i = 0; i < bl.rows.size(); ++i) y[i] = x(bl.rows[i]);
+      solveInPlace(bl, y, static_cast<Eigen::Index>(bl.rows.size()), 1, static_cast<Eigen::Index>(bl.rows.size()));
+      at += bl.rows.size();
+    }
+    at = 0;
+    for (const Block& bl : blocks_) {  // its unknowns
+      for (size_t i = 0; i < bl.cols.size(); ++i) x(bl.cols[i]) = scratch_[at + i];
+      at += bl.cols.size();
     }
   }
 
@@ -104,64 +142,129 @@ class BlockLU {
   // y = A⁻ᵀ c.
   template <class Derived>
   typename Derived::PlainObject solveTransposed(const Eigen::MatrixBase<Derived>& c) const {
-    if (single_) return whole_.transpose().solve(c);
-    typename Derived::PlainObject y(c.rows(), c.cols());
-    for (const Block& bl : blocks_) {
-      const Eigen::Index m = static_cast<Eigen::Index>(bl.rows.size());
-      typename Derived::PlainObject r(m, c.cols());
-      for (Eigen::Index i = 0; i < m; ++i) r.row(i) = c.row(bl.cols[static_cast<size_t>(i)]);
-      const typename Derived::PlainObject yb = bl.lu.transpose().solve(r);
-      for (Eigen::Index i = 0; i < m; ++i) y.row(bl.rows[static_cast<size_t>(i)]) = yb.row(i);
+    if constexpr (!kDouble) {
+      return whole_.transpose().solve(c);
+    } else {
+      typename Derived::PlainObject y(c.rows(), c.cols());
+      for (const Block& bl : blocks_) {
+        const Eigen::Index m = static_cast<Eigen::Index>(bl.rows.size());
+        typename Derived::PlainObject r(m, c.cols());
+        for (Eigen::Index i = 0; i < m; ++i) r.row(i) = c.row(bl.cols[static_cast<size_t>(i)]);
+        solveTransposedInPlace(bl, r.data(), m, r.cols(), m);
+        for (Eigen::Index i = 0; i < m; ++i) y.row(bl.rows[static_cast<size_t>(i)]) = r.row(i);
+      }
+      return y;
     }
-    return y;
   }
 
   // Reciprocal condition estimate in the 1-norm: of the whole matrix (for a block diagonal one,
-  // ‖A‖₁ = max ‖A_b‖₁ and ‖A⁻¹‖₁ = max ‖A_b⁻¹‖₁, each block's from its own estimate).
+  // ‖A‖₁ = max ‖A_b‖₁ and ‖A⁻¹‖₁ = max ‖A_b⁻¹‖₁, each block's from its own estimate: Eigen's
+  // estimator on Eigen's LU of the block).
   double rcond() const {
-    if (single_) {
-      if (n_ == 0) return 1.0;
+    if (n_ == 0) return 1.0;
+    if constexpr (!kDouble) {
       const double rc = value(whole_.rcond());
       return std::isnan(rc) ? 0.0 : rc;  // an exactly zero pivot: singular
+    } else {
+      if (single_) {
+        const double rc = blockRcond(blocks_[0]);
+        return std::isnan(rc) ? 0.0 : rc;
+      }
+      double norm = 0, inv = 0;
+      for (const Block& b : blocks_) {
+        const double rc = blockRcond(b);
+        if (!(rc > 0) || !(b.norm1 > 0)) return 0.0;
+        norm = std::max(norm, b.norm1);
+        inv = std::max(inv, 1.0 / (rc * b.norm1));
+      }
+      return 1.0 / (norm * inv);
     }
-    double norm = 0, inv = 0;
-    for (const Block& b : blocks_) {
-      const double rc = value(b.lu.rcond());
-      if (!(rc > 0) || !(b.norm1 > 0)) return 0.0;
-      norm = std::max(norm, b.norm1);
-      inv = std::max(inv, 1.0 / (rc * b.norm1));
-    }
-    return 1.0 / (norm * inv);
   }
 
  private:
   struct Block {
     std::vector<Eigen::Index> rows, cols;
-    Mat a;
-    Eigen::PartialPivLU<Mat> lu;
+    Mat a;                               // the block as given (for the condition estimate)
+    Mat lu;                              // its factors: unit lower L below the diagonal, U on and above
+    std::vector<Eigen::Index> swaps;     // row k exchanged with row swaps[k] at step k (P A = L U)
     double norm1 = 0;
+    mutable bool rc_valid = false;       // rc: Eigen's estimate for `a`, made on demand
+    mutable double rc = 0;
   };
 
-  // x ← A⁻¹ x for the m × cols column-major x (leading dimension ld), A = P⁻¹ L U as `lu` holds
-  // it: the permutation, then column-oriented forward and back substitution. For the coach's
-  // blocks of 10 and 11 with a few right-hand sides this is a fraction of the instructions of
-  // Eigen's general triangular solvers, whose blocking and packing are sized for large systems
-  // (9 k instructions per block solve of the dependent rows of R; same arithmetic, other order of
-  // the rounding).
-  static void solveInPlace(const Eigen::PartialPivLU<Mat>& lu, double* x, Eigen::Index m, Eigen::Index cols, Eigen::Index ld) {
-    const Mat& LU = lu.matrixLU();
-    const auto& perm = lu.permutationP().indices();
-    const double* a = LU.data();
-    double tmp[64];
-    std::vector<double> big;
-    double* y = tmp;
-    if (m > 64) {
-      big.resize(static_cast<size_t>(m));
-      y = big.data();
+  // The block's entries from a, its 1-norm, and its factors (double).
+  template <class Get>
+  void factorBlock(Block& b, const Get& a) {
+    if constexpr (kDouble) {
+      const Eigen::Index m = static_cast<Eigen::Index>(b.rows.size());
+      b.a.resize(m, m);
+      b.norm1 = 0;
+      for (Eigen::Index j = 0; j < m; ++j) {
+        const Eigen::Index cj = b.cols[static_cast<size_t>(j)];
+        double s = 0;
+        for (Eigen::Index i = 0; i < m; ++i) {
+          const double v = a(b.rows[static_cast<size_t>(i)], cj);
+          b.a(i, j) = v;
+          s += std::abs(v);
+        }
+        b.norm1 = std::max(b.norm1, s);
+      }
+      b.lu = b.a;
+      b.swaps.resize(static_cast<size_t>(m));
+      factorInPlace(b.lu.data(), m, b.swaps.data());
+      b.rc_valid = false;
+    } else {
+      (void)b;
+      (void)a;
     }
+  }
+
+  static double blockRcond(const Block& b) {
+    if (!b.rc_valid) {
+      b.rc = Eigen::PartialPivLU<Eigen::MatrixXd>(b.a).rcond();
+      b.rc_valid = true;
+    }
+    return b.rc;
+  }
+
+  // Partial-pivoting LU of the m × m column-major a in place, as Eigen's unblocked LU: at step k
+  // the first entry of largest magnitude in column k at or below the diagonal is the pivot, its
+  // row is exchanged with row k across the whole matrix, the column below is divided by the
+  // pivot (not when it is zero: the matrix is singular, rcond reports it) and the trailing block
+  // takes the rank-one update.
+  static void factorInPlace(double* a, Eigen::Index m, Eigen::Index* swaps) {
+    for (Eigen::Index k = 0; k < m; ++k) {
+      double* ck = a + k * m;
+      Eigen::Index p = k;
+      double big = std::abs(ck[k]);
+      for (Eigen::Index i = k + 1; i < m; ++i)
+        if (std::abs(ck[i]) > big) {
+          big = std::abs(ck[i]);
+          p = i;
+        }
+      swaps[k] = p;
+      if (p != k)
+        for (Eigen::Index j = 0; j < m; ++j) std::swap(a[j * m + k], a[j * m + p]);
+      const double piv = ck[k];
+      if (piv != 0.0)
+        for (Eigen::Index i = k + 1; i < m; ++i) ck[i] /= piv;
+      for (Eigen::Index j = k + 1; j < m; ++j) {
+        double* cj = a + j * m;
+        const double akj = cj[k];
+        for (Eigen::Index i = k + 1; i < m; ++i) cj[i] -= ck[i] * akj;
+      }
+    }
+  }
+
+  // x ← A⁻¹ x for the m × cols column-major x (leading dimension ld), P A = L U: the row
+  // exchanges, then column-oriented forward and back substitution. For the coach's blocks of
+  // 10 and 11 with a few right-hand sides this is a fraction of the instructions of Eigen's
+  // general triangular solvers, whose blocking and packing are sized for large systems.
+  static void solveInPlace(const Block& b, double* x, Eigen::Index m, Eigen::Index cols, Eigen::Index ld) {
+    const double* a = b.lu.data();
     for (Eigen::Index c = 0; c < cols; ++c) {
-      double* xc = x + c * ld;
-      for (Eigen::Index i = 0; i < m; ++i) y[perm(i)] = xc[i];  // P b
+      double* y = x + c * ld;
+      for (Eigen::Index k = 0; k < m; ++k) std::swap(y[k], y[b.swaps[static_cast<size_t>(k)]]);  // P b
       for (Eigen::Index j = 0; j < m; ++j) {  // L (unit lower)
         const double yj = y[j];
         if (yj == 0.0) continue;
@@ -174,20 +277,43 @@ class BlockLU {
         if (yj == 0.0) continue;
         for (Eigen::Index i = 0; i < j; ++i) y[i] -= col[i] * yj;
       }
-      for (Eigen::Index i = 0; i < m; ++i) xc[i] = y[i];
+    }
+  }
+
+  // y ← A⁻ᵀ y: Aᵀ = Uᵀ Lᵀ P, so Uᵀ (lower) forward, Lᵀ (unit upper) back, then Pᵀ (the row
+  // exchanges in reverse order).
+  static void solveTransposedInPlace(const Block& b, double* x, Eigen::Index m, Eigen::Index cols, Eigen::Index ld) {
+    const double* a = b.lu.data();
+    for (Eigen::Index c = 0; c < cols; ++c) {
+      double* y = x + c * ld;
+      for (Eigen::Index j = 0; j < m; ++j) {  // Uᵀ w = y: row j of Uᵀ is column j of U
+        const double* col = a + j * m;
+        double s = y[j];
+        for (Eigen::Index i = 0; i < j; ++i) s -= col[i] * y[i];
+        y[j] = s / col[j];
+      }
+      for (Eigen::Index j = m; j-- > 0;) {  // Lᵀ v = w: row j of Lᵀ is column j of L below the diagonal
+        const double* col = a + j * m;
+        double s = y[j];
+        for (Eigen::Index i = j + 1; i < m; ++i) s -= col[i] * y[i];
+        y[j] = s;
+      }
+      for (Eigen::Index k = m; k-- > 0;) std::swap(y[k], y[b.swaps[static_cast<size_t>(k)]]);
     }
   }
 
   // The connected components of the rows and columns joined by nonzero entries, each square;
   // false (one block) for AD scalars, a single component, or a component that is not square
   // (a singular matrix: the whole LU then reports it).
-  bool split(const Mat& a) {
+  template <class Get>
+  bool split(const Get& a) {
     if constexpr (!std::is_same_v<S, double>) {
+      (void)a;
       return false;
     } else {
-      const Eigen::Index n = a.rows();
+      const Eigen::Index n = n_;
       pattern_.clear();
-      if (n < 2 || a.cols() != n) return false;
+      if (n < 2) return false;
       pattern_.resize(static_cast<size_t>(n * n));
       for (Eigen::Index j = 0; j < n; ++j)
         for (Eigen::Index i = 0; i < n; ++i) pattern_[static_cast<size_t>(j * n + i)] = a(i, j) != 0.0;
@@ -227,8 +353,10 @@ class BlockLU {
     }
   }
 
-  bool stillWhole(const Mat& a) const {
+  template <class Get>
+  bool stillWhole(const Get& a) const {
     if constexpr (!std::is_same_v<S, double>) {
+      (void)a;
       return true;
     } else {
       if (pattern_.size() != static_cast<size_t>(n_ * n_)) return false;
@@ -239,8 +367,10 @@ class BlockLU {
     }
   }
 
-  bool stillSplit(const Mat& a) const {
+  template <class Get>
+  bool stillSplit(const Get& a) const {
     if constexpr (!std::is_same_v<S, double>) {
+      (void)a;
       return false;
     } else {
       for (Eigen::Index j = 0; j < n_; ++j) {
@@ -256,10 +386,11 @@ class BlockLU {
   bool single_ = true;
   std::vector<Eigen::Index> row_block_, col_block_;  // the block of each row and column
   std::vector<char> pattern_;  // the nonzero entries at the last split (column-major)
-  Eigen::PartialPivLU<Mat> whole_;
-  std::vector<Block> blocks_;
+  Eigen::PartialPivLU<Mat> whole_;  // AD scalars: the whole matrix
+  std::vector<Block> blocks_;       // double: the blocks (one when the matrix is kept whole)
   std::vector<Eigen::Index> all_;  // 0 … n-1: the rows and columns of the single block
   std::vector<Eigen::Index> parent_;
+  mutable std::vector<double> scratch_;  // solveInPlace
 };
 
 }  // namespace camber

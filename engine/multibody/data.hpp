@@ -105,10 +105,11 @@ struct Data {
   // and Maggi's reduced system M̂ z̈_i = Q̂.
   std::vector<Mat6<S>> Mbar;
   std::vector<Vec6<S>> Fbar;
-  MatX<S> Mz, Rt, Mhat;
-  // Workspace of the second transformation: Rᵀ (independent × all), Rᵀ M, and the dependent
-  // block's right-hand sides and solutions (kept to avoid allocation per evaluation).
-  MatX<S> RtT, MRT, dep_rhs, dep_sol;
+  MatX<S> Mz, Mhat;
+  // The second transformation as Rᵀ (independent × all; R itself is RtT.transpose()), Rᵀ M,
+  // and the dependent block's right-hand sides, solved in place (kept to avoid allocation per
+  // evaluation).
+  MatX<S> RtT, MRT, dep_rhs;
   // The nonzero pattern of Rᵀ by coordinate: rt_rows[k] lists the independent coordinates (rows
   // of RtT) whose column k may be nonzero: {c} for independent coordinate c, the independent
   // coordinates its closure block involves for a dependent one, none for a driven one.

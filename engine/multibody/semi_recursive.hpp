@@ -101,9 +101,11 @@ template <class S> Mat6<S> bodyInertia(const S& mass, const Vec3<S>& c, const Ma
 
 // R v for a constant vector v: products with double factors only, and none for the zero
 // components (unit axes, points on a frame's axes), which keeps AD operations to what the
-// values need.
+// values need. (In double the plain product: the same sums in the same order, a zero term
+// adding nothing, without the branches.)
 template <class S>
-Vec3<S> timesConstant(const Mat3<S>& R, const Eigen::Vector3d& v) {
+inline Vec3<S> timesConstant(const Mat3<S>& R, const Eigen::Vector3d& v) {
+  if constexpr (std::is_same_v<S, double>) return R * v;
   Vec3<S> out = Vec3<S>::Zero();
   for (int j = 0; j < 3; ++j) {
     if (v(j) == 0.0) continue;

@@ -378,6 +378,11 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
     }
   }
   if (transposed) return d.lu_dep.solveTransposed(b);
+  if constexpr (std::is_same_v<S, double>) {
+    VecX<S> x = b;
+    d.lu_dep.solveInPlace(x);
+    return x;
+  }
   return d.lu_dep.solve(b);
 }
 
@@ -451,7 +456,8 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
     positionKinematics(d);
     return;
   }
-  MatX<S> Jd(nr, nr);
+  constexpr bool plain = std::is_same_v<S, double>;
+  MatX<S> Jd(plain ? 0 : nr, plain ? 0 : nr);  // AD scalars: the dependent block, copied
   VecX<S> res(nr);
   // Newton–Raphson on the dependent coordinates. For AD scalars, o.ad_corrections more
   // corrections (default 1) are taken in S once the values have converged: whatever derivatives the starting point carried, that
@@ -459,7 +465,6 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
   // function theorem), with an error proportional to the closure residual only. The constraint
   // Jacobian and its factorization are then re-evaluated so the velocity stage differentiates
   // the Jacobian of the final configuration.
-  constexpr bool plain = std::is_same_v<S, double>;
   int corrections_left = -1;  // AD scalars: corrections still to take after convergence
   if constexpr (ForwardAD<S>::is) {
     // Explicit parameter dependence of Φ: a distance length or a hardpoint (of a row or of a
@@ -520,9 +525,15 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
       res(i) = d.phi(rows[static_cast<size_t>(i)]);
       err = std::max(err, std::abs(value(res(i))));
     }
-    for (Eigen::Index i = 0; i < nr; ++i)
-      for (Eigen::Index j = 0; j < nr; ++j) Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
-    d.lu_dep.compute(Jd);
+    if constexpr (plain) {
+      d.lu_dep.computeFrom(nr, [&](Eigen::Index i, Eigen::Index j) -> const double& {
+        return d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
+      });
+    } else {
+      for (Eigen::Index i = 0; i < nr; ++i)
+        for (Eigen::Index j = 0; j < nr; ++j) Jd(i, j) = d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(j)]);
+      d.lu_dep.compute(Jd);
+    }
     d.newton_iterations = it;
     if (corrections_left == 0) {
       bodyFrames(d);
@@ -545,7 +556,10 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
                                   ") after " + std::to_string(it) +
                                   " Newton iterations (configuration near a lock-up or a branch "
                                   "point of the mechanism)");
-    const VecX<S> dz = d.lu_dep.solve(res);
+    VecX<S> dz_ad;  // (double: the correction in place of the residual)
+    if constexpr (plain) d.lu_dep.solveInPlace(res);
+    else dz_ad = d.lu_dep.solve(res);
+    const VecX<S>& dz = plain ? res : dz_ad;
     double step = 0;
     for (Eigen::Index j = 0; j < nr; ++j) {
       d.z(dep[static_cast<size_t>(j)]) -= dz(j);
@@ -799,10 +813,11 @@ void massStage(Data<S>& d) {
         const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
         for (Eigen::Index c = 0; c < nc; ++c) d.dep_rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(cols[static_cast<size_t>(c)])]);
       }
-      d.dep_sol = lu.solveBlock(bk, d.dep_rhs);
+      if constexpr (std::is_same_v<S, double>) lu.solveBlockInPlace(bk, d.dep_rhs);  // (no allocation)
+      else d.dep_rhs = lu.solveBlock(bk, d.dep_rhs);
       for (Eigen::Index q = 0; q < mb; ++q) {
         const Eigen::Index k = P.dep[static_cast<size_t>(bcols[static_cast<size_t>(q)])];
-        for (Eigen::Index c = 0; c < nc; ++c) d.RtT(cols[static_cast<size_t>(c)], k) = d.dep_sol(q, c);
+        for (Eigen::Index c = 0; c < nc; ++c) d.RtT(cols[static_cast<size_t>(c)], k) = d.dep_rhs(q, c);
       }
     }
   }
@@ -820,7 +835,8 @@ void massStage(Data<S>& d) {
     }
   }
   // M̂ = (Rᵀ M) R over the pattern of Rᵀ. (In double as plain loops over contiguous columns:
-  // Eigen's expressions on dynamic-size columns of 16 cost several times the arithmetic here.)
+  // Eigen's expressions on dynamic-size columns of 16 cost several times the arithmetic here;
+  // the lower triangle, then its mirror.)
   d.Mhat.setZero(ni, ni);
   for (size_t k = 0; k < n; ++k) {
     const Eigen::Index kk = static_cast<Eigen::Index>(k);
@@ -829,13 +845,15 @@ void massStage(Data<S>& d) {
         const double r = d.RtT(c, kk);
         const double* src = d.MRT.col(kk).data();
         double* dst = d.Mhat.col(c).data();
-        for (Eigen::Index i = 0; i < ni; ++i) dst[i] += r * src[i];
+        for (Eigen::Index i = c; i < ni; ++i) dst[i] += r * src[i];
       } else {
         d.Mhat.col(c) += d.RtT(c, kk) * d.MRT.col(kk);
       }
     }
   }
-  d.Rt = d.RtT.transpose();
+  if constexpr (std::is_same_v<S, double>)
+    for (Eigen::Index c = 1; c < ni; ++c)
+      for (Eigen::Index i = 0; i < c; ++i) d.Mhat(i, c) = d.Mhat(c, i);
   d.llt.compute(d.Mhat);
   if (d.llt.info() != Eigen::Success)
     throw NumericalError(d.t, "reduced mass matrix RᵀMR is not positive definite (a body "
@@ -862,8 +880,9 @@ void forceStage(Data<S>& d) {
       for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
       rhs(r) = -s;
     }
-    const VecX<S> kd = d.lu_dep.solve(rhs);
-    for (Eigen::Index r = 0; r < nr; ++r) d.kvec(P.dep[static_cast<size_t>(r)]) = kd(r);
+    if constexpr (std::is_same_v<S, double>) d.lu_dep.solveInPlace(rhs);
+    else rhs = d.lu_dep.solve(rhs);
+    for (Eigen::Index r = 0; r < nr; ++r) d.kvec(P.dep[static_cast<size_t>(r)]) = rhs(r);
   }
   // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k).
   d.Qhat.setZero(ni);

@@ -375,6 +375,9 @@ TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
     EXPECT_LT((a * lu.solve(B) - B).norm(), 1e-13 * scale) << c;
     const double exact = 1.0 / (a.cwiseAbs().colwise().sum().maxCoeff() * whole.inverse().cwiseAbs().colwise().sum().maxCoeff());
     EXPECT_GE(lu.rcond(), exact * (1 - 1e-12)) << c;  // the estimate bounds ‖A⁻¹‖ from below
+    if (lu.blocks() == 1 && n <= 16) {  // Eigen's estimator on our factors: Eigen's own figure
+      EXPECT_NEAR(lu.rcond(), whole.rcond(), 1e-10 * whole.rcond()) << c;
+    }
     EXPECT_LE(lu.rcond(), 10 * exact) << c;
   }
   // A full row couples everything: one block. A zero column: a non-square component, one block.

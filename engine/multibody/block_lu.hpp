@@ -14,12 +14,12 @@
 // In double each block is factored by our own partial-pivoting LU (the right-looking algorithm
 // of Eigen's unblocked LU, with its choice of pivots, without the dynamic-size expression
 // overhead that made Eigen's 10 x 10 factorisation 6.5 k instructions; tests/test_formulation.cpp
-// compares the solves with Eigen's). Eigen's PartialPivLU of a block is made only
-// for the condition estimate (rcond), on demand, once per accepted step at most. AD scalars use
-// Eigen's PartialPivLU of the whole matrix.
+// compares the solves and the condition estimate with Eigen's). AD scalars use Eigen's
+// PartialPivLU of the whole matrix.
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <utility>
 #include <stdexcept>
 #include <type_traits>
 #include <vector>
@@ -159,7 +159,7 @@ class BlockLU {
 
   // Reciprocal condition estimate in the 1-norm: of the whole matrix (for a block diagonal one,
   // ‖A‖₁ = max ‖A_b‖₁ and ‖A⁻¹‖₁ = max ‖A_b⁻¹‖₁, each block's from its own estimate: Eigen's
-  // estimator on Eigen's LU of the block).
+  // estimator, the one its PartialPivLU::rcond uses, on our factors).
   double rcond() const {
     if (n_ == 0) return 1.0;
     if constexpr (!kDouble) {
@@ -184,12 +184,34 @@ class BlockLU {
  private:
   struct Block {
     std::vector<Eigen::Index> rows, cols;
-    Mat a;                               // the block as given (for the condition estimate)
     Mat lu;                              // its factors: unit lower L below the diagonal, U on and above
     std::vector<Eigen::Index> swaps;     // row k exchanged with row swaps[k] at step k (P A = L U)
-    double norm1 = 0;
-    mutable bool rc_valid = false;       // rc: Eigen's estimate for `a`, made on demand
-    mutable double rc = 0;
+    double norm1 = 0;                    // ‖A_b‖₁
+  };
+
+  // A block's factors as Eigen's condition estimator takes a decomposition: solve and
+  // adjoint().solve (double).
+  struct Factors {
+    using MatrixType = Eigen::MatrixXd;
+    using Scalar = double;
+    using RealScalar = double;
+    const Block* b;
+    Eigen::Index rows() const { return static_cast<Eigen::Index>(b->rows.size()); }
+    Eigen::Index cols() const { return rows(); }
+    Eigen::VectorXd solve(const Eigen::VectorXd& v) const {
+      Eigen::VectorXd x = v;
+      solveInPlace(*b, x.data(), x.size(), 1, x.size());
+      return x;
+    }
+    struct Adjoint {
+      const Block* b;
+      Eigen::VectorXd solve(const Eigen::VectorXd& v) const {
+        Eigen::VectorXd x = v;
+        solveTransposedInPlace(*b, x.data(), x.size(), 1, x.size());
+        return x;
+      }
+    };
+    Adjoint adjoint() const { return Adjoint{b}; }
   };
 
   // The block's entries from a, its 1-norm, and its factors (double).
@@ -197,34 +219,29 @@ class BlockLU {
   void factorBlock(Block& b, const Get& a) {
     if constexpr (kDouble) {
       const Eigen::Index m = static_cast<Eigen::Index>(b.rows.size());
-      b.a.resize(m, m);
+      b.lu.resize(m, m);
       b.norm1 = 0;
       for (Eigen::Index j = 0; j < m; ++j) {
         const Eigen::Index cj = b.cols[static_cast<size_t>(j)];
         double s = 0;
         for (Eigen::Index i = 0; i < m; ++i) {
           const double v = a(b.rows[static_cast<size_t>(i)], cj);
-          b.a(i, j) = v;
+          b.lu(i, j) = v;
           s += std::abs(v);
         }
         b.norm1 = std::max(b.norm1, s);
       }
-      b.lu = b.a;
       b.swaps.resize(static_cast<size_t>(m));
       factorInPlace(b.lu.data(), m, b.swaps.data());
-      b.rc_valid = false;
     } else {
       (void)b;
       (void)a;
     }
   }
 
+  // As Eigen's PartialPivLU::rcond: 1 / (‖A‖₁ · the estimate of ‖A⁻¹‖₁).
   static double blockRcond(const Block& b) {
-    if (!b.rc_valid) {
-      b.rc = Eigen::PartialPivLU<Eigen::MatrixXd>(b.a).rcond();
-      b.rc_valid = true;
-    }
-    return b.rc;
+    return Eigen::internal::rcond_estimate_helper(b.norm1, Factors{&b});
   }
 
   // Partial-pivoting LU of the m × m column-major a in place, as Eigen's unblocked LU: at step k
@@ -349,6 +366,10 @@ class BlockLU {
         for (Eigen::Index r : blocks_[k].rows) row_block_[static_cast<size_t>(r)] = static_cast<Eigen::Index>(k);
         for (Eigen::Index c : blocks_[k].cols) col_block_[static_cast<size_t>(c)] = static_cast<Eigen::Index>(k);
       }
+      off_block_.clear();
+      for (Eigen::Index j = 0; j < n; ++j)
+        for (Eigen::Index i = 0; i < n; ++i)
+          if (row_block_[static_cast<size_t>(i)] != col_block_[static_cast<size_t>(j)]) off_block_.emplace_back(i, j);
       return true;
     }
   }
@@ -373,11 +394,8 @@ class BlockLU {
       (void)a;
       return false;
     } else {
-      for (Eigen::Index j = 0; j < n_; ++j) {
-        const Eigen::Index bj = col_block_[static_cast<size_t>(j)];
-        for (Eigen::Index i = 0; i < n_; ++i)
-          if (row_block_[static_cast<size_t>(i)] != bj && a(i, j) != 0.0) return false;
-      }
+      for (const auto& [i, j] : off_block_)
+        if (a(i, j) != 0.0) return false;
       return true;
     }
   }
@@ -385,6 +403,7 @@ class BlockLU {
   Eigen::Index n_ = 0;
   bool single_ = true;
   std::vector<Eigen::Index> row_block_, col_block_;  // the block of each row and column
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> off_block_;  // (row, column) outside every block
   std::vector<char> pattern_;  // the nonzero entries at the last split (column-major)
   Eigen::PartialPivLU<Mat> whole_;  // AD scalars: the whole matrix
   std::vector<Block> blocks_;       // double: the blocks (one when the matrix is kept whole)

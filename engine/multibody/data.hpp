@@ -102,8 +102,15 @@ struct Data {
   VecX<S> xc, xc_dot, controller_torque;
 
   // Dynamics stage: tree mass matrix and force vector, velocity transformation z' = R z'_i + k,
-  // and Maggi's reduced system M̂ z̈_i = Q̂.
-  std::vector<Mat6<S>> Mbar;
+  // and Maggi's reduced system M̂ z̈_i = Q̂. The composite inertia of the subtree of each node in
+  // the ground-origin representation [m I, -h̃; h̃, I_O] as its ten numbers: mass, first moment
+  // h = m c and the inertia tensor about the ground origin I_O = J_G + m (|c|² I - c cᵀ).
+  struct CompositeInertia {
+    S m;
+    Vec3<S> h;
+    Mat3<S> I;
+  };
+  std::vector<CompositeInertia> Mbar;
   std::vector<Vec6<S>> Fbar;
   MatX<S> Mz, Mhat;
   // The second transformation as Rᵀ (independent × all; R itself is RtT.transpose()), Rᵀ M,

@@ -28,7 +28,7 @@ Data<S>::Data(const Model& m) : model(&m) {
   b.assign(n, Vec6<S>::Zero());
   Z.assign(n, Vec6<S>::Zero());
   A0.assign(n, Vec6<S>::Zero());
-  Mbar.assign(n, Mat6<S>::Zero());
+  Mbar.assign(n, CompositeInertia{S(0), Vec3<S>::Zero(), Mat3<S>::Zero()});
   Fbar.assign(n, Vec6<S>::Zero());
   c.assign(nb, Vec3<S>::Zero());
   J.assign(nb, Mat3<S>::Zero());
@@ -715,17 +715,45 @@ template <class S>
 void compositeMass(Data<S>& d) {
   const Model& m = *d.model;
   const size_t n = m.nodes.size();
-  for (size_t k = 0; k < n; ++k) d.Mbar[k].setZero();
+  for (size_t k = 0; k < n; ++k) {
+    auto& ci = d.Mbar[k];
+    ci.m = S(0);
+    ci.h.setZero();
+    ci.I.setZero();
+  }
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     const int nd = m.bodies[i].node;
-    if (nd >= 0) d.Mbar[static_cast<size_t>(nd)] += bodyInertia(d.mass[i], d.c[i], d.J[i]);
+    if (nd < 0) continue;
+    // The body's inertia in the ten-number form (bodyInertia's 6 × 6 matrix).
+    auto& ci = d.Mbar[static_cast<size_t>(nd)];
+    const S& mass = d.mass[i];
+    const Vec3<S>& c = d.c[i];
+    const Vec3<S> h = mass * c;
+    const S hc = h.dot(c);
+    ci.m += mass;
+    ci.h += h;
+    Mat3<S> Io = d.J[i];
+    for (int r = 0; r < 3; ++r) {
+      Io(r, r) += hc;
+      for (int q = 0; q < 3; ++q) Io(r, q) -= h(r) * c(q);
+    }
+    ci.I += Io;
   }
   for (size_t kk = n; kk-- > 0;) {
     const int pa = m.nodes[kk].parent;
-    if (pa >= 0) d.Mbar[static_cast<size_t>(pa)] += d.Mbar[kk];
+    if (pa < 0) continue;
+    auto& to = d.Mbar[static_cast<size_t>(pa)];
+    const auto& from = d.Mbar[kk];
+    to.m += from.m;
+    to.h += from.h;
+    to.I += from.I;
   }
   for (size_t j = 0; j < n; ++j) {
-    const Vec6<S> w = d.Mbar[j] * d.b[j];
+    // w = M̄_j b_j = [m b_v - h × b_ω; h × b_v + I_O b_ω].
+    const auto& ci = d.Mbar[j];
+    const Vec3<S> bv = d.b[j].template head<3>(), bw = d.b[j].template tail<3>();
+    Vec6<S> w;
+    w << ci.m * bv - ci.h.cross(bw), ci.h.cross(bv) + ci.I * bw;
     for (int i : m.nodes[j].path) {
       const S mij = d.b[static_cast<size_t>(i)].dot(w);
       d.Mz(i, static_cast<Eigen::Index>(j)) = mij;

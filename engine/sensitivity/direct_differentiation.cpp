@@ -282,9 +282,10 @@ class SensitivityOde : public MultibodyOde {
 // Records d(channel)/d(parameter) at every output.
 class SensitivityHooks : public SimulationHooks {
  public:
+  // samples: how many outputs the run records (each channel's storage is reserved for them).
   SensitivityHooks(const Model& m, std::vector<int> params, SensitivityResult& out, bool equilibrium,
-                   SensitivityMethod method)
-      : m_(m), params_(std::move(params)), out_(out), equilibrium_(equilibrium), method_(method) {}
+                   SensitivityMethod method, size_t samples)
+      : m_(m), params_(std::move(params)), out_(out), equilibrium_(equilibrium), method_(method), samples_(samples) {}
 
   std::unique_ptr<MultibodyOde> makeOde(Data<double>& d, const SolverOptions& so) override {
     auto ode = std::make_unique<SensitivityOde>(d, so, params_, method_, out_);
@@ -409,7 +410,7 @@ class SensitivityHooks : public SimulationHooks {
         if constexpr (std::is_invocable_v<decltype(name)>) out_.names.push_back(name());
         else out_.names.emplace_back(name);
         out_.units.emplace_back(unit);
-        for (size_t j = 0; j < ns; ++j) out_.values[j].emplace_back();
+        for (size_t j = 0; j < ns; ++j) out_.values[j].emplace_back().reserve(samples_);
       }
       for (int jj = 0; jj < cols; ++jj) out_.values[static_cast<size_t>(c0 + jj)][c].push_back(derivative(x, jj));
       ++c;
@@ -448,6 +449,7 @@ class SensitivityHooks : public SimulationHooks {
   SensitivityResult& out_;
   bool equilibrium_;
   SensitivityMethod method_;
+  size_t samples_;
   bool first_ = true;
   SensitivityOde* ode_ = nullptr;
   std::vector<std::vector<double>> s0_;
@@ -504,7 +506,9 @@ SensitivityResult simulateWithSensitivities(const Model& m, const SimulationOpti
   SensitivityResult res;
   res.params = params;
   {
-    SensitivityHooks hooks(m, params, res, opt.start_in_equilibrium, method);
+    const double samples = (opt.t_end - opt.t_start) / opt.dt_out + 2;  // (simulate bounds it)
+    SensitivityHooks hooks(m, params, res, opt.start_in_equilibrium, method,
+                           samples > 0 && samples <= opt.max_samples ? static_cast<size_t>(samples) : 0);
     res.simulation = simulate(m, opt, &hooks);
   }
   return res;

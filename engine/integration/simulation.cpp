@@ -302,6 +302,8 @@ void noteContactChanges(const Model& m, const Data<double>& d, std::vector<char>
 
 SimulationResult simulate(const Model& m, const SimulationOptions& opt) { return simulate(m, opt, nullptr); }
 
+double outputSamples(const SimulationOptions& opt) { return (opt.t_end - opt.t_start) / opt.dt_out + 2; }
+
 namespace {
 // Counters of one integrator run added to a total (CVODES restarts its counters at a re-initialisation).
 void addStats(IntegratorStats& a, const IntegratorStats& b) {
@@ -322,7 +324,7 @@ SimulationResult simulate(const Model& m, const SimulationOptions& opt, Simulati
   if (!(opt.dt_out > 0)) throw InputError("", "--dt-out", "output interval must be positive [s]");
   // The number of samples is known before the run: refuse what cannot be held (and what a
   // float-to-integer conversion could not even count).
-  const double samples = (opt.t_end - opt.t_start) / opt.dt_out + 2;
+  const double samples = outputSamples(opt);
   if (!(samples <= opt.max_samples))
     throw InputError("", "--dt-out", "the run would record " + formatNumber(samples) + " samples per channel ((t_end - t_start) / dt_out); at most " +
                                          formatNumber(opt.max_samples) + " (--max-samples) are allowed: use a larger output interval");

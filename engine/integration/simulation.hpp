@@ -159,6 +159,10 @@ class ChannelRecorder {
   mutable std::vector<double> vals_;  // one sample's values (kept: no allocation per sample)
 };
 
+// The samples per channel a run with these options records, (t_end - t_start) / dt_out + 2 at
+// most (NaN or infinite for a bad interval: simulate refuses those, and more than max_samples).
+double outputSamples(const SimulationOptions& opt);
+
 // Assemble at t_start and integrate to t_end, recording channels every dt_out.
 // Throws InputError (assembly) or NumericalError (with the time and cause).
 SimulationResult simulate(const Model& m, const SimulationOptions& opt);

@@ -38,41 +38,36 @@ class BlockLU {
 
   void compute(const Mat& m) {
     if (m.rows() != m.cols()) throw std::invalid_argument("BlockLU: the matrix is not square");
-    computeFrom(m.rows(), [&m](Eigen::Index i, Eigen::Index j) -> const S& { return m(i, j); });
+    if constexpr (kDouble) {
+      computeFrom(m.rows(), [&m](Eigen::Index i, Eigen::Index j) -> const double& { return m(i, j); });
+    } else {
+      resize(m.rows());
+      whole_.compute(m);
+    }
   }
 
-  // The n × n matrix of entries a(i, j) (a callable returning const S&): the dependent block
-  // of Φ_z straight from Φ_z, without a copy.
+  // (double) The n × n matrix of entries a(i, j) (a callable returning const double&): the
+  // dependent block of Φ_z straight from Φ_z, without a copy.
   template <class Get>
   void computeFrom(Eigen::Index n, const Get& a) {
+    static_assert(kDouble, "AD scalars keep one block: BlockLU::compute");
     // The blocks of the last factorisation stay valid while every entry between two of them is
     // zero (a finer split would be exact too, a coarser one is needed otherwise).
     // A matrix found irreducible stays so while its nonzero entries stay nonzero.
     const bool sized = n == n_ && n_ > 0;
     const bool same = sized && !single_ && stillSplit(a);
     const bool whole = sized && single_ && stillWhole(a);
-    n_ = n;
-    if (static_cast<Eigen::Index>(all_.size()) != n_) {
-      all_.resize(static_cast<size_t>(n_));
-      std::iota(all_.begin(), all_.end(), Eigen::Index(0));
-    }
-    if (!same && !whole) blocks_.clear();  // (whole, double: blocks_ holds the single block)
+    resize(n);
+    if (!same && !whole) blocks_.clear();  // (whole: blocks_ holds the single block)
     if (whole || (!same && !split(a))) {
+      // One block of every row and column, factored as the blocks are.
       single_ = true;
-      if constexpr (kDouble) {
-        // One block of every row and column, factored as the blocks are.
-        if (blocks_.size() != 1) {
-          blocks_.assign(1, Block{});
-          blocks_[0].rows = all_;
-          blocks_[0].cols = all_;
-        }
-        factorBlock(blocks_[0], a);
-      } else {
-        Mat full(n, n);
-        for (Eigen::Index j = 0; j < n; ++j)
-          for (Eigen::Index i = 0; i < n; ++i) full(i, j) = a(i, j);
-        whole_.compute(full);
+      if (blocks_.size() != 1) {
+        blocks_.assign(1, Block{});
+        blocks_[0].rows = all_;
+        blocks_[0].cols = all_;
       }
+      factorBlock(blocks_[0], a);
       return;
     }
     single_ = false;
@@ -89,53 +84,56 @@ class BlockLU {
   const std::vector<Eigen::Index>& blockCols(int k) const { return single_ ? all_ : blocks_[static_cast<size_t>(k)].cols; }
   // x_k = A_k⁻¹ r for block k: r's rows are the block's equations in blockRows order, x's rows
   // its unknowns in blockCols order.
+  // (x: a matrix or vector of the block's size, its columns solved in place; no allocation in
+  // double.)
   template <class Derived>
-  typename Derived::PlainObject solveBlock(int k, const Eigen::MatrixBase<Derived>& r) const {
+  void solveBlockInPlace(int k, Eigen::PlainObjectBase<Derived>& x) const {
     if constexpr (kDouble) {
-      typename Derived::PlainObject x = r;
       solveInPlace(blocks_[static_cast<size_t>(k)], x.data(), x.rows(), x.cols(), x.rows());
-      return x;
     } else {
       (void)k;
-      return whole_.solve(r);
+      x = whole_.solve(typename Derived::PlainObject(x));
     }
   }
-
-  // x ← A_k⁻¹ x for block k, in place (double).
-  void solveBlockInPlace(int k, Eigen::MatrixXd& x) const {
-    solveInPlace(blocks_[static_cast<size_t>(k)], x.data(), x.rows(), x.cols(), x.rows());
+  template <class Derived>
+  typename Derived::PlainObject solveBlock(int k, const Eigen::MatrixBase<Derived>& r) const {
+    typename Derived::PlainObject x = r;
+    solveBlockInPlace(k, x);
+    return x;
   }
 
-  // x ← A⁻¹ x for one right-hand side, without allocation (double).
-  void solveInPlace(Eigen::VectorXd& x) const {
-    scratch_.resize(static_cast<size_t>(n_));
-    size_t at = 0;
-    for (const Block& bl : blocks_) {  // each block's equations, in its order
-      double* y = scratch_.data() + at;
-      for (size_t i = 0; i < bl.rows.size(); ++i) y[i] = x(bl.rows[i]);
-      solveInPlace(bl, y, static_cast<Eigen::Index>(bl.rows.size()), 1, static_cast<Eigen::Index>(bl.rows.size()));
-      at += bl.rows.size();
-    }
-    at = 0;
-    for (const Block& bl : blocks_) {  // its unknowns
-      for (size_t i = 0; i < bl.cols.size(); ++i) x(bl.cols[i]) = scratch_[at + i];
-      at += bl.cols.size();
+  // x ← A⁻¹ x for a vector or a matrix of right-hand sides (double: without allocation once
+  // the scratch has its size): each block's equations gathered, solved, scattered to its unknowns.
+  template <class Derived>
+  void solveInPlace(Eigen::PlainObjectBase<Derived>& x) const {
+    if constexpr (!kDouble) {
+      x = whole_.solve(typename Derived::PlainObject(x));
+    } else {
+      const Eigen::Index cols = x.cols();
+      scratch_.resize(static_cast<size_t>(n_ * cols));
+      double* y = scratch_.data();
+      for (const Block& bl : blocks_) {
+        const Eigen::Index m = static_cast<Eigen::Index>(bl.rows.size());
+        for (Eigen::Index c = 0; c < cols; ++c)
+          for (Eigen::Index i = 0; i < m; ++i) y[c * m + i] = x(bl.rows[static_cast<size_t>(i)], c);
+        solveInPlace(bl, y, m, cols, m);
+        y += m * cols;
+      }
+      y = scratch_.data();
+      for (const Block& bl : blocks_) {
+        const Eigen::Index m = static_cast<Eigen::Index>(bl.cols.size());
+        for (Eigen::Index c = 0; c < cols; ++c)
+          for (Eigen::Index i = 0; i < m; ++i) x(bl.cols[static_cast<size_t>(i)], c) = y[c * m + i];
+        y += m * cols;
+      }
     }
   }
 
   // x = A⁻¹ b for a vector or a matrix of right-hand sides.
   template <class Derived>
   typename Derived::PlainObject solve(const Eigen::MatrixBase<Derived>& b) const {
-    if (single_) return solveBlock(0, b);
-    typename Derived::PlainObject x(b.rows(), b.cols());
-    for (size_t k = 0; k < blocks_.size(); ++k) {
-      const Block& bl = blocks_[k];
-      const Eigen::Index m = static_cast<Eigen::Index>(bl.rows.size());
-      typename Derived::PlainObject r(m, b.cols());
-      for (Eigen::Index i = 0; i < m; ++i) r.row(i) = b.row(bl.rows[static_cast<size_t>(i)]);
-      const typename Derived::PlainObject xb = solveBlock(static_cast<int>(k), r);
-      for (Eigen::Index i = 0; i < m; ++i) x.row(bl.cols[static_cast<size_t>(i)]) = xb.row(i);
-    }
+    typename Derived::PlainObject x = b;
+    solveInPlace(x);
     return x;
   }
 
@@ -217,25 +215,29 @@ class BlockLU {
   // The block's entries from a, its 1-norm, and its factors (double).
   template <class Get>
   void factorBlock(Block& b, const Get& a) {
-    if constexpr (kDouble) {
-      const Eigen::Index m = static_cast<Eigen::Index>(b.rows.size());
-      b.lu.resize(m, m);
-      b.norm1 = 0;
-      for (Eigen::Index j = 0; j < m; ++j) {
-        const Eigen::Index cj = b.cols[static_cast<size_t>(j)];
-        double s = 0;
-        for (Eigen::Index i = 0; i < m; ++i) {
-          const double v = a(b.rows[static_cast<size_t>(i)], cj);
-          b.lu(i, j) = v;
-          s += std::abs(v);
-        }
-        b.norm1 = std::max(b.norm1, s);
+    const Eigen::Index m = static_cast<Eigen::Index>(b.rows.size());
+    b.lu.resize(m, m);
+    b.norm1 = 0;
+    for (Eigen::Index j = 0; j < m; ++j) {
+      const Eigen::Index cj = b.cols[static_cast<size_t>(j)];
+      double s = 0;
+      for (Eigen::Index i = 0; i < m; ++i) {
+        const double v = a(b.rows[static_cast<size_t>(i)], cj);
+        b.lu(i, j) = v;
+        s += std::abs(v);
       }
-      b.swaps.resize(static_cast<size_t>(m));
-      factorInPlace(b.lu.data(), m, b.swaps.data());
-    } else {
-      (void)b;
-      (void)a;
+      b.norm1 = std::max(b.norm1, s);
+    }
+    b.swaps.resize(static_cast<size_t>(m));
+    factorInPlace(b.lu.data(), m, b.swaps.data());
+  }
+
+  // n_ and all_ (0 … n-1) for an n × n matrix.
+  void resize(Eigen::Index n) {
+    n_ = n;
+    if (static_cast<Eigen::Index>(all_.size()) != n_) {
+      all_.resize(static_cast<size_t>(n_));
+      std::iota(all_.begin(), all_.end(), Eigen::Index(0));
     }
   }
 
@@ -320,84 +322,69 @@ class BlockLU {
   }
 
   // The connected components of the rows and columns joined by nonzero entries, each square;
-  // false (one block) for AD scalars, a single component, or a component that is not square
-  // (a singular matrix: the whole LU then reports it).
+  // false (one block) for a single component or a component that is not square (a singular
+  // matrix: the whole LU then reports it). (double; so are the pattern checks and factorBlock.)
   template <class Get>
   bool split(const Get& a) {
-    if constexpr (!std::is_same_v<S, double>) {
-      (void)a;
-      return false;
-    } else {
-      const Eigen::Index n = n_;
-      pattern_.clear();
-      if (n < 2) return false;
-      pattern_.resize(static_cast<size_t>(n * n));
-      for (Eigen::Index j = 0; j < n; ++j)
-        for (Eigen::Index i = 0; i < n; ++i) pattern_[static_cast<size_t>(j * n + i)] = a(i, j) != 0.0;
-      parent_.resize(static_cast<size_t>(2 * n));
-      std::iota(parent_.begin(), parent_.end(), Eigen::Index(0));
-      auto find = [&](Eigen::Index x) {
-        while (parent_[static_cast<size_t>(x)] != x) x = parent_[static_cast<size_t>(x)] = parent_[static_cast<size_t>(parent_[static_cast<size_t>(x)])];
-        return x;
-      };
-      for (Eigen::Index j = 0; j < n; ++j)
-        for (Eigen::Index i = 0; i < n; ++i)
-          if (a(i, j) != 0.0) parent_[static_cast<size_t>(find(i))] = find(n + j);
-      std::vector<Eigen::Index> index(static_cast<size_t>(2 * n), -1);
-      for (Eigen::Index k = 0; k < 2 * n; ++k) {
-        const Eigen::Index r = find(k);
-        if (index[static_cast<size_t>(r)] < 0) {
-          index[static_cast<size_t>(r)] = static_cast<Eigen::Index>(blocks_.size());
-          blocks_.emplace_back();
-        }
-        Block& b = blocks_[static_cast<size_t>(index[static_cast<size_t>(r)])];
-        (k < n ? b.rows : b.cols).push_back(k < n ? k : k - n);
+    const Eigen::Index n = n_;
+    pattern_.clear();
+    if (n < 2) return false;
+    pattern_.resize(static_cast<size_t>(n * n));
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i) pattern_[static_cast<size_t>(j * n + i)] = a(i, j) != 0.0;
+    parent_.resize(static_cast<size_t>(2 * n));
+    std::iota(parent_.begin(), parent_.end(), Eigen::Index(0));
+    auto find = [&](Eigen::Index x) {
+      while (parent_[static_cast<size_t>(x)] != x) x = parent_[static_cast<size_t>(x)] = parent_[static_cast<size_t>(parent_[static_cast<size_t>(x)])];
+      return x;
+    };
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (a(i, j) != 0.0) parent_[static_cast<size_t>(find(i))] = find(n + j);
+    std::vector<Eigen::Index> index(static_cast<size_t>(2 * n), -1);
+    for (Eigen::Index k = 0; k < 2 * n; ++k) {
+      const Eigen::Index r = find(k);
+      if (index[static_cast<size_t>(r)] < 0) {
+        index[static_cast<size_t>(r)] = static_cast<Eigen::Index>(blocks_.size());
+        blocks_.emplace_back();
       }
-      const bool ok = blocks_.size() > 1 && std::all_of(blocks_.begin(), blocks_.end(), [](const Block& b) {
-                        return !b.rows.empty() && b.rows.size() == b.cols.size();
-                      });
-      if (!ok) {
-        blocks_.clear();
-        return false;
-      }
-      row_block_.assign(static_cast<size_t>(n), 0);
-      col_block_.assign(static_cast<size_t>(n), 0);
-      for (size_t k = 0; k < blocks_.size(); ++k) {
-        for (Eigen::Index r : blocks_[k].rows) row_block_[static_cast<size_t>(r)] = static_cast<Eigen::Index>(k);
-        for (Eigen::Index c : blocks_[k].cols) col_block_[static_cast<size_t>(c)] = static_cast<Eigen::Index>(k);
-      }
-      off_block_.clear();
-      for (Eigen::Index j = 0; j < n; ++j)
-        for (Eigen::Index i = 0; i < n; ++i)
-          if (row_block_[static_cast<size_t>(i)] != col_block_[static_cast<size_t>(j)]) off_block_.emplace_back(i, j);
-      return true;
+      Block& b = blocks_[static_cast<size_t>(index[static_cast<size_t>(r)])];
+      (k < n ? b.rows : b.cols).push_back(k < n ? k : k - n);
     }
+    const bool ok = blocks_.size() > 1 && std::all_of(blocks_.begin(), blocks_.end(), [](const Block& b) {
+                      return !b.rows.empty() && b.rows.size() == b.cols.size();
+                    });
+    if (!ok) {
+      blocks_.clear();
+      return false;
+    }
+    row_block_.assign(static_cast<size_t>(n), 0);
+    col_block_.assign(static_cast<size_t>(n), 0);
+    for (size_t k = 0; k < blocks_.size(); ++k) {
+      for (Eigen::Index r : blocks_[k].rows) row_block_[static_cast<size_t>(r)] = static_cast<Eigen::Index>(k);
+      for (Eigen::Index c : blocks_[k].cols) col_block_[static_cast<size_t>(c)] = static_cast<Eigen::Index>(k);
+    }
+    off_block_.clear();
+    for (Eigen::Index j = 0; j < n; ++j)
+      for (Eigen::Index i = 0; i < n; ++i)
+        if (row_block_[static_cast<size_t>(i)] != col_block_[static_cast<size_t>(j)]) off_block_.emplace_back(i, j);
+    return true;
   }
 
   template <class Get>
   bool stillWhole(const Get& a) const {
-    if constexpr (!std::is_same_v<S, double>) {
-      (void)a;
-      return true;
-    } else {
-      if (pattern_.size() != static_cast<size_t>(n_ * n_)) return false;
-      for (Eigen::Index j = 0; j < n_; ++j)
-        for (Eigen::Index i = 0; i < n_; ++i)
-          if (pattern_[static_cast<size_t>(j * n_ + i)] && a(i, j) == 0.0) return false;
-      return true;
-    }
+    if (pattern_.size() != static_cast<size_t>(n_ * n_)) return false;
+    for (Eigen::Index j = 0; j < n_; ++j)
+      for (Eigen::Index i = 0; i < n_; ++i)
+        if (pattern_[static_cast<size_t>(j * n_ + i)] && a(i, j) == 0.0) return false;
+    return true;
   }
 
   template <class Get>
   bool stillSplit(const Get& a) const {
-    if constexpr (!std::is_same_v<S, double>) {
-      (void)a;
-      return false;
-    } else {
-      for (const auto& [i, j] : off_block_)
-        if (a(i, j) != 0.0) return false;
-      return true;
-    }
+    for (const auto& [i, j] : off_block_)
+      if (a(i, j) != 0.0) return false;
+    return true;
   }
 
   Eigen::Index n_ = 0;

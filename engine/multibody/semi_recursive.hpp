@@ -105,13 +105,16 @@ template <class S> Mat6<S> bodyInertia(const S& mass, const Vec3<S>& c, const Ma
 // adding nothing, without the branches.)
 template <class S>
 inline Vec3<S> timesConstant(const Mat3<S>& R, const Eigen::Vector3d& v) {
-  if constexpr (std::is_same_v<S, double>) return R * v;
-  Vec3<S> out = Vec3<S>::Zero();
-  for (int j = 0; j < 3; ++j) {
-    if (v(j) == 0.0) continue;
-    for (int i = 0; i < 3; ++i) out(i) += R(i, j) * v(j);
+  if constexpr (std::is_same_v<S, double>) {
+    return R * v;
+  } else {
+    Vec3<S> out = Vec3<S>::Zero();
+    for (int j = 0; j < 3; ++j) {
+      if (v(j) == 0.0) continue;
+      for (int i = 0; i < 3; ++i) out(i) += R(i, j) * v(j);
+    }
+    return out;
   }
-  return out;
 }
 
 // Ground position / velocity of a point given in the reference frame of node n.

@@ -378,11 +378,6 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
     }
   }
   if (transposed) return d.lu_dep.solveTransposed(b);
-  if constexpr (std::is_same_v<S, double>) {
-    VecX<S> x = b;
-    d.lu_dep.solveInPlace(x);
-    return x;
-  }
   return d.lu_dep.solve(b);
 }
 
@@ -556,10 +551,8 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
                                   ") after " + std::to_string(it) +
                                   " Newton iterations (configuration near a lock-up or a branch "
                                   "point of the mechanism)");
-    VecX<S> dz_ad;  // (double: the correction in place of the residual)
-    if constexpr (plain) d.lu_dep.solveInPlace(res);
-    else dz_ad = d.lu_dep.solve(res);
-    const VecX<S>& dz = plain ? res : dz_ad;
+    d.lu_dep.solveInPlace(res);  // the correction, in place of the residual
+    const VecX<S>& dz = res;
     double step = 0;
     for (Eigen::Index j = 0; j < nr; ++j) {
       d.z(dep[static_cast<size_t>(j)]) -= dz(j);
@@ -841,8 +834,7 @@ void massStage(Data<S>& d) {
         const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
         for (Eigen::Index c = 0; c < nc; ++c) d.dep_rhs(r, c) = -d.phi_z(row, P.indep[static_cast<size_t>(cols[static_cast<size_t>(c)])]);
       }
-      if constexpr (std::is_same_v<S, double>) lu.solveBlockInPlace(bk, d.dep_rhs);  // (no allocation)
-      else d.dep_rhs = lu.solveBlock(bk, d.dep_rhs);
+      lu.solveBlockInPlace(bk, d.dep_rhs);
       for (Eigen::Index q = 0; q < mb; ++q) {
         const Eigen::Index k = P.dep[static_cast<size_t>(bcols[static_cast<size_t>(q)])];
         for (Eigen::Index c = 0; c < nc; ++c) d.RtT(cols[static_cast<size_t>(c)], k) = d.dep_rhs(q, c);
@@ -908,8 +900,7 @@ void forceStage(Data<S>& d) {
       for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
       rhs(r) = -s;
     }
-    if constexpr (std::is_same_v<S, double>) d.lu_dep.solveInPlace(rhs);
-    else rhs = d.lu_dep.solve(rhs);
+    d.lu_dep.solveInPlace(rhs);
     for (Eigen::Index r = 0; r < nr; ++r) d.kvec(P.dep[static_cast<size_t>(r)]) = rhs(r);
   }
   // Maggi's equations: Rᵀ M R z̈_i = Rᵀ (Q - M k).

@@ -506,7 +506,7 @@ SensitivityResult simulateWithSensitivities(const Model& m, const SimulationOpti
   SensitivityResult res;
   res.params = params;
   {
-    const double samples = (opt.t_end - opt.t_start) / opt.dt_out + 2;  // (simulate bounds it)
+    const double samples = outputSamples(opt);  // (simulate refuses what cannot be held)
     SensitivityHooks hooks(m, params, res, opt.start_in_equilibrium, method,
                            samples > 0 && samples <= opt.max_samples ? static_cast<size_t>(samples) : 0);
     res.simulation = simulate(m, opt, &hooks);

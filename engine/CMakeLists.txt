@@ -10,7 +10,7 @@ target_include_directories(camber_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_options(camber_engine PRIVATE ${CAMBER_WARNINGS})
 target_link_libraries(camber_engine PUBLIC
   Eigen3::Eigen nlohmann_json::nlohmann_json
-  SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
   PkgConfig::ADOLC PkgConfig::NLOPT Boost::headers)
 
 # Clusters: the MPI executor when Open MPI (libopenmpi-dev) is present.
@@ -33,3 +33,14 @@ add_library(camber_offscreen STATIC ${CAMBER_OFFSCREEN_SOURCES})
 add_library(Camber::offscreen ALIAS camber_offscreen)
 target_compile_options(camber_offscreen PRIVATE ${CAMBER_WARNINGS})
 target_link_libraries(camber_offscreen PUBLIC camber_engine PRIVATE PkgConfig::OSMESA PNG::PNG)
+
+# The hot numerical translation units get GCC's inliner limits raised. Their templates expand
+# into very large units (every stage for three scalar types), and past GCC's default unit-growth
+# budget it stops inlining even Eigen's EIGEN_STRONG_INLINE kernels: the fixed-width AD type's
+# 20-double copies and sums became out-of-line calls that took 30 % of a sensitivity run. With
+# the limits raised the code is the same arithmetic in the same order (outputs byte-identical);
+# the 19-parameter step-steer sensitivity run took 2.06 -> 1.50 s CPU (docs/sensitivity.md, Speed).
+set(CAMBER_HOT_UNITS multibody/semi_recursive.cpp multibody/semi_recursive_forward.cpp
+    sensitivity/direct_differentiation.cpp)
+set_source_files_properties(${CAMBER_HOT_UNITS} PROPERTIES COMPILE_OPTIONS
+  "--param=inline-unit-growth=400;--param=large-function-growth=1000;--param=max-inline-insns-single=1000")

@@ -4,7 +4,6 @@
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <algorithm>
@@ -13,11 +12,72 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/LU>
+
 #include "engine/core/errors.hpp"
 
 namespace camber {
 
 namespace {
+// CVODES's Newton matrix I - γ ∂f/∂y factored and solved by Eigen's partial-pivoting LU, a
+// SUNDIALS direct linear solver of our own. SUNDIALS' dense solver is unvectorised scalar C: its
+// solves (one per Newton iteration, and with forward sensitivities one per parameter in each
+// corrector iteration) took 8 % of a 19-parameter sensitivity run. Same algorithm (row pivoting
+// on the largest magnitude), vectorised; a zero pivot is reported as SUNDIALS' dense solver does
+// (SUNLS_LUFACT_FAIL, recoverable: CVODES retries with a smaller step).
+struct EigenDenseSolver {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  Eigen::VectorXd x;
+  sunindextype last_flag = 0;
+
+  static EigenDenseSolver& of(SUNLinearSolver S) { return *static_cast<EigenDenseSolver*>(S->content); }
+  static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int initialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+  static int setup(SUNLinearSolver S, SUNMatrix A) {
+    EigenDenseSolver& self = of(S);
+    const Eigen::Index n = SUNDenseMatrix_Rows(A);
+    self.lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), n, n));
+    self.last_flag = 0;
+    const auto diag = self.lu.matrixLU().diagonal();
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (diag(i) == 0.0) {
+        self.last_flag = i + 1;
+        return SUNLS_LUFACT_FAIL;
+      }
+    return SUNLS_SUCCESS;
+  }
+  static int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+    EigenDenseSolver& self = of(S);
+    const Eigen::Index n = self.lu.rows();
+    self.x.noalias() = self.lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
+    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) = self.x;  // (x may be b)
+    self.last_flag = 0;
+    return SUNLS_SUCCESS;
+  }
+  static sunindextype lastFlag(SUNLinearSolver S) { return of(S).last_flag; }
+  static int destroy(SUNLinearSolver S) {
+    if (!S) return SUNLS_SUCCESS;
+    delete static_cast<EigenDenseSolver*>(S->content);
+    S->content = nullptr;
+    SUNLinSolFreeEmpty(S);
+    return SUNLS_SUCCESS;
+  }
+  static SUNLinearSolver create(SUNContext ctx) {
+    SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+    if (!S) return nullptr;
+    S->ops->gettype = type;
+    S->ops->getid = id;
+    S->ops->initialize = initialize;
+    S->ops->setup = setup;
+    S->ops->solve = solve;
+    S->ops->lastflag = lastFlag;
+    S->ops->free = destroy;
+    S->content = new EigenDenseSolver;
+    return S;
+  }
+};
+
 // CVodeGetReturnFlagName returns a malloc'ed string that the caller owns: copy and free it.
 std::string flagName(int flag) {
   char* n = CVodeGetReturnFlagName(flag);
@@ -141,7 +201,8 @@ void CvodesIntegrator::init(double t0, const double* y0, double t_stop) {
   p.check(CVodeSetErrHandlerFn(p.mem, Impl::errHandler, &p), "CVodeSetErrHandlerFn");
   p.setTolerances();
   p.A = SUNDenseMatrix(p.n, p.n, p.ctx);
-  p.LS = SUNLinSol_Dense(p.y, p.A, p.ctx);
+  p.LS = EigenDenseSolver::create(p.ctx);
+  if (!p.LS) throw NumericalError(t0, "cannot create the linear solver");
   p.check(CVodeSetLinearSolver(p.mem, p.LS, p.A), "CVodeSetLinearSolver");
   if (p.sys->providesJacobian()) p.check(CVodeSetJacFn(p.mem, Impl::jac), "CVodeSetJacFn");
   if (p.opt.max_step > 0) p.check(CVodeSetMaxStep(p.mem, p.opt.max_step), "CVodeSetMaxStep");

@@ -1,6 +1,7 @@
 #pragma once
 // A small interface of our own around SUNDIALS CVODES (BDF, Newton iteration, dense direct
-// linear solver), so that the rest of Camber never touches SUNDIALS types.
+// linear solver: Eigen's LU behind SUNDIALS' linear-solver interface), so that the rest of Camber
+// never touches SUNDIALS types.
 #include <memory>
 #include <string>
 #include <vector>

@@ -101,6 +101,7 @@ void MultibodyOde::velocityRhs(double t, const double* y, double* ydot) {
   (void)t;
   const auto& ind = d_.part.indep;
   for (size_t i = 0; i < ind.size(); ++i) d_.zd(ind[i]) = y[ind.size() + i];
+  dynamics_last_ = false;  // `d` no longer holds the evaluation of last_y_
   solveVelocity(d_);
   biasAccelerations(d_);
   computeForces(d_);
@@ -131,8 +132,7 @@ void MultibodyOde::jacobian(double t, const double* y, double* jac, const Jacobi
   jac_f_.resize(nn);
   // The unperturbed state: positions, Φ_z, Rᵀ, M̂ and its factor for the velocity columns
   // (CVODES has just evaluated f there, for the predicted state: then `d` holds it already).
-  const bool evaluated = dynamics_last_ && evaluatedAt(t) && last_y_.size() == nn && std::equal(y, y + n, last_y_.begin());
-  if (evaluated) output(y, jac_f0_.data());
+  if (holdsEvaluation(t, y)) output(y, jac_f0_.data());
   else rhs(t, y, jac_f0_.data());
   auto column = [&](size_t j, double inc) {
     for (size_t i = static_cast<size_t>(ni); i < nn; ++i) jac[j * nn + i] = (jac_f_[i] - jac_f0_[i]) / inc;
@@ -156,6 +156,11 @@ void MultibodyOde::jacobian(double t, const double* y, double* jac, const Jacobi
   };
   for (size_t j = 0; j < static_cast<size_t>(ni); ++j) full_column(j);
   for (size_t j = static_cast<size_t>(2 * ni); j < nn; ++j) full_column(j);
+}
+
+bool MultibodyOde::holdsEvaluation(double t, const double* y) const {
+  return dynamics_last_ && evaluatedAt(t) && last_y_.size() == static_cast<size_t>(size()) &&
+         std::equal(last_y_.begin(), last_y_.end(), y);
 }
 
 bool MultibodyOde::evaluatedAt(double t) const {

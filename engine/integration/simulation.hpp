@@ -36,6 +36,11 @@ class MultibodyOde : public OdeSystem {
   // Whether `d` holds a position and velocity solution at time t on the current partition (the
   // last evaluation was at t and nothing changed it since).
   bool evaluatedAt(double t) const;
+  // Whether `d` holds the full evaluation (accelerations included) at exactly (t, y): the last
+  // evaluation was evaluate(t, y) and nothing evaluated or changed `d` since. CVODES's staggered
+  // sensitivity corrector evaluates f(t_n, y_n) right before the sensitivity right-hand side at
+  // the same y_n, and a Jacobian often follows the evaluation at its own state.
+  bool holdsEvaluation(double t, const double* y) const;
   void stateVector(std::vector<double>& y) const;
   // Revolute coordinates weigh their error relative to at most 1 rad (angleErrorCaps).
   void errorScaleCaps(std::vector<double>& caps) const override;

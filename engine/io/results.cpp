@@ -114,10 +114,8 @@ bool appendFast(std::string& row, double v, int digits) {
   }
   int len = digits;
   while (len > 1 && dg[len - 1] == '0') --len;
-  const size_t at = row.size();
-  row.resize(at + 40);  // sign, 12 digits, point, up to 4 leading zeros or an exponent
-  char* const o0 = row.data() + at;
-  char* o = o0;
+  char buf[40];  // sign, 12 digits, point, up to 4 leading zeros or an exponent
+  char* o = buf;
   if (v < 0) *o++ = '-';
   if (e >= -4 && e < digits) {
     if (e >= 0) {
@@ -144,7 +142,7 @@ bool appendFast(std::string& row, double v, int digits) {
     *o++ = static_cast<char>('0' + x / 10);
     *o++ = static_cast<char>('0' + x % 10);
   }
-  row.resize(at + static_cast<size_t>(o - o0));
+  row.append(buf, o);  // (no resize: its zero fill cost as much as the digits)
   return true;
 }
 

@@ -468,18 +468,23 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
     if (d.lu_value && d.phi_z_value && param_free) {
       // Converged values from the double evaluation; derivatives by the implicit function
       // theorem with the double Jacobian (Φ has no explicit parameter dependence here).
+      // r = Φ_(i,k) dz_(i,k) over every direction: the independent and driven columns of the
+      // dependent rows times those coordinates' tangents, one dense product.
       const MatX<double>& J = *d.phi_z_value;
       const int nd = ForwardAD<S>::directions();
-      MatX<double> r(nr, nd);
-      for (int j = 0; j < nd; ++j)
-        for (Eigen::Index i = 0; i < nr; ++i) {
-          const Eigen::Index row = rows[static_cast<size_t>(i)];
-          double s = 0;
-          for (int k : d.part.indep) s += J(row, k) * derivative(d.z(k), j);
-          for (int k : d.part.driven) s += J(row, k) * derivative(d.z(k), j);
-          r(i, j) = s;
-        }
-      const MatX<double> dz = d.lu_value->solve(r);
+      const std::vector<int>& ind = d.part.indep;
+      const std::vector<int>& drv = d.part.driven;
+      const Eigen::Index nk = static_cast<Eigen::Index>(ind.size() + drv.size());
+      MatX<double> Jk(nr, nk), dzk(nk, nd);
+      for (Eigen::Index c = 0; c < nk; ++c) {
+        const size_t cc = static_cast<size_t>(c);
+        const int k = cc < ind.size() ? ind[cc] : drv[cc - ind.size()];
+        for (Eigen::Index i = 0; i < nr; ++i) Jk(i, c) = J(rows[static_cast<size_t>(i)], k);
+        for (int j = 0; j < nd; ++j) dzk(c, j) = derivative(d.z(k), j);
+      }
+      MatX<double> r = Jk * dzk;
+      d.lu_value->solveInPlace(r);
+      const MatX<double>& dz = r;
       for (int j = 0; j < nd; ++j)
         for (Eigen::Index i = 0; i < nr; ++i) setDerivative(d.z(dep[static_cast<size_t>(i)]), j, -dz(i, j));
       positionKinematics(d);

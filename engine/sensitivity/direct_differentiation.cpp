@@ -80,7 +80,7 @@ class SensitivityOde : public MultibodyOde {
       extract(ad_.a, s, sdot, 0, ns);
       return;
     }
-    evaluate(t, y);  // double: z̈_i and the Cholesky factor of M̂ at (t, y)
+    if (!holdsEvaluation(t, y)) evaluate(t, y);  // double: z̈_i and the Cholesky factor of M̂ at (t, y)
     chunks(ns, [&](auto& w, int c0, int cols) {
       seed(w, s, seed_params, c0, cols);
       implicitDynamics(w, t, cols);

@@ -247,10 +247,30 @@ void addJacobianRow(Data<S>& d, Eigen::Index r, int n, const Vec6<S>& j) {
   }
 }
 
+// s += Σ_k Φ_z(row, k) x(k) over the coordinates `cols`, the structural zeros of Φ_z
+// (Data::row_uses) left out: their entries are never written, so in AD scalars each left-out
+// term is a product of exactly zero tangents (in double, an exact zero).
+template <class S, class X>
+void addRowTimes(const Data<S>& d, Eigen::Index row, const std::vector<int>& cols, const X& x, S& s) {
+  const std::vector<char>& uses = d.row_uses[static_cast<size_t>(row)];
+  for (int k : cols)
+    if (uses[static_cast<size_t>(k)]) s += d.phi_z(row, k) * x(k);
+}
+
 template <class S>
 void evaluateConstraints(Data<S>& d, bool jacobian) {
   const Model& m = *d.model;
-  if (jacobian) d.phi_z.setZero();
+  if (jacobian) {
+    // Only the entries addJacobianRow writes (the structural zeros stay zero from the
+    // construction on): for AD scalars the whole matrix is 20 doubles per entry.
+    if constexpr (std::is_same_v<S, double>) {
+      d.phi_z.setZero();
+    } else {
+      for (size_t i = 0; i < m.rows.size(); ++i)
+        for (Eigen::Index k = 0; k < d.phi_z.cols(); ++k)
+          if (d.row_uses[i][static_cast<size_t>(k)]) d.phi_z(static_cast<Eigen::Index>(i), k) = S(0);
+    }
+  }
   for (size_t i = 0; i < m.rows.size(); ++i) {
     const ConstraintRow& cr = m.rows[i];
     const Eigen::Index r = static_cast<Eigen::Index>(i);
@@ -358,9 +378,9 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       for (Eigen::Index i = 0; i < nr; ++i) {
         S s = S(0);
         for (Eigen::Index k = 0; k < nr; ++k) {
-          const S& a = transposed ? d.phi_z(rows[static_cast<size_t>(k)], dep[static_cast<size_t>(i)])
-                                  : d.phi_z(rows[static_cast<size_t>(i)], dep[static_cast<size_t>(k)]);
-          s += a * xv(k);
+          const int row = rows[static_cast<size_t>(transposed ? k : i)];
+          const int col = dep[static_cast<size_t>(transposed ? i : k)];
+          if (d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(col)]) s += d.phi_z(row, col) * xv(k);  // (structural zeros left out)
         }
         Ax(i) = s;
       }
@@ -581,8 +601,8 @@ void solveVelocity(Data<S>& d) {
     VecX<S> rhs = VecX<S>::Zero(nr);
     for (Eigen::Index i = 0; i < nr; ++i) {
       S s = S(0);
-      for (int k : d.part.indep) s += d.phi_z(rows[static_cast<size_t>(i)], k) * d.zd(k);
-      for (int k : d.part.driven) s += d.phi_z(rows[static_cast<size_t>(i)], k) * d.zd(k);
+      addRowTimes(d, rows[static_cast<size_t>(i)], d.part.indep, d.zd, s);
+      addRowTimes(d, rows[static_cast<size_t>(i)], d.part.driven, d.zd, s);
       rhs(i) = -s;
     }
     const VecX<S> zdd = depSolve(d, rhs);
@@ -902,7 +922,7 @@ void forceStage(Data<S>& d) {
     for (Eigen::Index r = 0; r < nr; ++r) {
       const Eigen::Index row = P.rows[static_cast<size_t>(r)];
       S s = d.phi_bias(row);
-      for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
+      addRowTimes(d, row, P.driven, d.zdd, s);
       rhs(r) = -s;
     }
     d.lu_dep.solveInPlace(rhs);
@@ -949,8 +969,8 @@ void accelerationsFrom(Data<S>& d, const VecX<S>& zdd_i) {
   for (Eigen::Index r = 0; r < nr; ++r) {
     const Eigen::Index row = P.rows[static_cast<size_t>(r)];
     S s = d.phi_bias(row);
-    for (int k : P.indep) s += d.phi_z(row, k) * d.zdd(k);
-    for (int k : P.driven) s += d.phi_z(row, k) * d.zdd(k);
+    addRowTimes(d, row, P.indep, d.zdd, s);
+    addRowTimes(d, row, P.driven, d.zdd, s);
     rhs(r) = -s;
   }
   const VecX<S> zdd_d = depSolve(d, rhs);
@@ -994,7 +1014,11 @@ VecX<S> maggiResidual(Data<S>& d) {
     const VecX<S> lam = depSolve(d, rd, true);  // Φ_d⁻ᵀ v_d
     for (Eigen::Index c = 0; c < ni; ++c) {
       S s = S(0);
-      for (Eigen::Index r = 0; r < nr; ++r) s += d.phi_z(P.rows[static_cast<size_t>(r)], P.indep[static_cast<size_t>(c)]) * lam(r);
+      const int k = P.indep[static_cast<size_t>(c)];
+      for (Eigen::Index r = 0; r < nr; ++r) {
+        const int row = P.rows[static_cast<size_t>(r)];
+        if (d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(k)]) s += d.phi_z(row, k) * lam(r);  // (structural zeros left out)
+      }
       G(c) -= s;
     }
   }

@@ -40,7 +40,10 @@ target_link_libraries(camber_offscreen PUBLIC camber_engine PRIVATE PkgConfig::O
 # 20-double copies and sums became out-of-line calls that took 30 % of a sensitivity run. With
 # the limits raised the code is the same arithmetic in the same order (outputs byte-identical);
 # the 19-parameter step-steer sensitivity run took 2.06 -> 1.50 s CPU (docs/sensitivity.md, Speed).
-set(CAMBER_HOT_UNITS multibody/semi_recursive.cpp multibody/semi_recursive_forward.cpp
-    sensitivity/direct_differentiation.cpp)
-set_source_files_properties(${CAMBER_HOT_UNITS} PROPERTIES COMPILE_OPTIONS
-  "--param=inline-unit-growth=400;--param=large-function-growth=1000;--param=max-inline-insns-single=1000")
+# (GCC's parameters: other compilers, the fuzzers' clang, do without.)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set(CAMBER_HOT_UNITS multibody/semi_recursive.cpp multibody/semi_recursive_forward.cpp
+      sensitivity/direct_differentiation.cpp)
+  set_source_files_properties(${CAMBER_HOT_UNITS} PROPERTIES COMPILE_OPTIONS
+    "--param=inline-unit-growth=400;--param=large-function-growth=1000;--param=max-inline-insns-single=1000")
+endif()

@@ -4,7 +4,8 @@
 #   bash tools/fuzz.sh [SECONDS] [TARGET...]      (default: 60 s each; model maneuver tir project cli)
 # Builds into build-fuzz/, seeds each corpus from the bundled models, maneuvers, projects and
 # .tir files, runs each target for SECONDS and keeps what it finds in build-fuzz/findings/TARGET/
-# (crash-*, leak-*, timeout-*: reproduce with build-fuzz/tests/fuzz/fuzz_TARGET FILE).
+# (crash-*, leak-*, timeout-*, slow-unit-*: reproduce with build-fuzz/tests/fuzz/fuzz_TARGET FILE;
+# slow units and timeouts that finish in time when re-run alone go to build-fuzz/stalls/TARGET/).
 # Exit status 1 when any target found something. FUZZ_TIMEOUT (default 10 s) is the time one input may take
 # (raise it for long runs on a loaded machine, where a starved process can exceed it).
 set -euo pipefail
@@ -46,6 +47,28 @@ for t in "${targets[@]}"; do
     echo "fuzz.sh: $t did not complete its run (see build-fuzz/fuzz-$t.log)"
     status=1
   fi
+  # A slow unit or a timeout is re-run alone, twice: one that then finishes within the time
+  # limit both times was a stall of this shared machine (libFuzzer once reported an 18 s unit
+  # that takes 0.4 s; its executions per second had fallen fourfold at that moment), not a slow
+  # input. It is set aside in build-fuzz/stalls/TARGET/ with a note; one that is slow again stays.
+  limit=${FUZZ_TIMEOUT:-10}
+  for f in "$findings"/slow-unit-* "$findings"/timeout-*; do
+    [ -e "$f" ] || continue
+    stalled=1
+    for rep in 1 2; do
+      start=$(date +%s%N)
+      ok=0
+      build-fuzz/tests/fuzz/fuzz_"$t" -timeout="$limit" -rss_limit_mb=2048 "$f" > /dev/null 2>&1 || ok=1
+      took_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+      if [ "$ok" -ne 0 ] || [ "$took_ms" -ge $((limit * 1000)) ]; then stalled=0; fi
+      echo "fuzz.sh: $t: $(basename "$f") re-run $rep alone: ${took_ms} ms (exit $ok)"
+    done
+    if [ "$stalled" -eq 1 ]; then
+      mkdir -p build-fuzz/stalls/"$t"
+      mv "$f" build-fuzz/stalls/"$t"/
+      echo "fuzz.sh: $t: $(basename "$f") finishes within ${limit} s alone: a stall of the machine, set aside in build-fuzz/stalls/$t/"
+    fi
+  done
   if ls "$findings"/* > /dev/null 2>&1; then
     echo "fuzz.sh: $t FOUND: $(ls "$findings")"
     status=1

@@ -247,14 +247,19 @@ void addJacobianRow(Data<S>& d, Eigen::Index r, int n, const Vec6<S>& j) {
   }
 }
 
-// s += Σ_k Φ_z(row, k) x(k) over the coordinates `cols`, the structural zeros of Φ_z
-// (Data::row_uses) left out: their entries are never written, so in AD scalars each left-out
-// term is a product of exactly zero tangents (in double, an exact zero).
+// Whether Φ_z(row, k) is not a structural zero (Data::row_uses). Structural zeros are never
+// written (addJacobianRow), so products with them can be left out: in AD scalars each such term
+// is a product of exactly zero tangents, in double an exact zero.
+template <class S>
+bool usesEntry(const Data<S>& d, Eigen::Index row, Eigen::Index k) {
+  return d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(k)] != 0;
+}
+
+// s += Σ_k Φ_z(row, k) x(k) over the coordinates `cols`, structural zeros left out.
 template <class S, class X>
 void addRowTimes(const Data<S>& d, Eigen::Index row, const std::vector<int>& cols, const X& x, S& s) {
-  const std::vector<char>& uses = d.row_uses[static_cast<size_t>(row)];
   for (int k : cols)
-    if (uses[static_cast<size_t>(k)]) s += d.phi_z(row, k) * x(k);
+    if (usesEntry(d, row, k)) s += d.phi_z(row, k) * x(k);
 }
 
 template <class S>
@@ -268,7 +273,7 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
     } else {
       for (size_t i = 0; i < m.rows.size(); ++i)
         for (Eigen::Index k = 0; k < d.phi_z.cols(); ++k)
-          if (d.row_uses[i][static_cast<size_t>(k)]) d.phi_z(static_cast<Eigen::Index>(i), k) = S(0);
+          if (usesEntry(d, static_cast<Eigen::Index>(i), k)) d.phi_z(static_cast<Eigen::Index>(i), k) = S(0);
     }
   }
   for (size_t i = 0; i < m.rows.size(); ++i) {
@@ -380,7 +385,7 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
         for (Eigen::Index k = 0; k < nr; ++k) {
           const int row = rows[static_cast<size_t>(transposed ? k : i)];
           const int col = dep[static_cast<size_t>(transposed ? i : k)];
-          if (d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(col)]) s += d.phi_z(row, col) * xv(k);  // (structural zeros left out)
+          if (usesEntry(d, row, col)) s += d.phi_z(row, col) * xv(k);
         }
         Ax(i) = s;
       }
@@ -502,9 +507,8 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
         for (Eigen::Index i = 0; i < nr; ++i) Jk(i, c) = J(rows[static_cast<size_t>(i)], k);
         for (int j = 0; j < nd; ++j) dzk(c, j) = derivative(d.z(k), j);
       }
-      MatX<double> r = Jk * dzk;
-      d.lu_value->solveInPlace(r);
-      const MatX<double>& dz = r;
+      MatX<double> dz = Jk * dzk;
+      d.lu_value->solveInPlace(dz);
       for (int j = 0; j < nd; ++j)
         for (Eigen::Index i = 0; i < nr; ++i) setDerivative(d.z(dep[static_cast<size_t>(i)]), j, -dz(i, j));
       positionKinematics(d);
@@ -845,8 +849,7 @@ void massStage(Data<S>& d) {
         for (Eigen::Index r = 0; !used && r < mb; ++r) {
           const Eigen::Index row = P.rows[static_cast<size_t>(brows[static_cast<size_t>(r)])];
           const int k = P.indep[static_cast<size_t>(c)];
-          used = std::is_same_v<S, double> ? value(d.phi_z(row, k)) != 0.0
-                                           : d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(k)] != 0;
+          used = std::is_same_v<S, double> ? value(d.phi_z(row, k)) != 0.0 : usesEntry(d, row, k);
         }
         if (used) cols.push_back(static_cast<int>(c));
       }
@@ -1017,7 +1020,7 @@ VecX<S> maggiResidual(Data<S>& d) {
       const int k = P.indep[static_cast<size_t>(c)];
       for (Eigen::Index r = 0; r < nr; ++r) {
         const int row = P.rows[static_cast<size_t>(r)];
-        if (d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(k)]) s += d.phi_z(row, k) * lam(r);  // (structural zeros left out)
+        if (usesEntry(d, row, k)) s += d.phi_z(row, k) * lam(r);
       }
       G(c) -= s;
     }

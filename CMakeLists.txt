@@ -25,6 +25,30 @@ pkg_check_modules(ADOLC REQUIRED IMPORTED_TARGET adolc)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 find_package(Boost REQUIRED)
 
+# Code for x86-64-v3 processors (AVX2, FMA; Intel since 2013, AMD since 2017) when the building
+# machine is one: Eigen's packets, and so the 20-direction tangents of the sensitivity type, are
+# then 4 doubles wide instead of 2 (a 19-parameter sensitivity run 1.7x faster in CPU time). A
+# fixed ISA level rather than -march=native, so that every machine of that level builds the same
+# code (the same rounding and step counts; docs/ quotes them). No floating-point contraction:
+# a * b + c stays two roundings, as in the source. -DCAMBER_X86_64_V3=OFF: a binary for any
+# x86-64 processor.
+option(CAMBER_X86_64_V3 "Generate x86-64-v3 (AVX2/FMA) code when the building machine supports it" ON)
+if(CAMBER_X86_64_V3)
+  include(CheckCXXSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS "-march=x86-64-v3")
+  check_cxx_source_runs([[
+    int main() {
+      __builtin_cpu_init();
+      return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi2") ? 0 : 1;
+    }]] CAMBER_CAN_RUN_X86_64_V3)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(CAMBER_CAN_RUN_X86_64_V3)
+    add_compile_options(-march=x86-64-v3 -ffp-contract=off)
+  else()
+    message(STATUS "Camber: this machine cannot build or run x86-64-v3 code; generic x86-64 code")
+  endif()
+endif()
+
 # Warnings apply to Camber's own targets only (third-party headers are SYSTEM).
 set(CAMBER_WARNINGS -Wall -Wextra -Wpedantic)
 

@@ -201,16 +201,17 @@ void registerSensitivity(CLI::App& app) {
         writeFileAtomically(path, [&](std::ostream& os) {
           for (size_t c = 0; c < names.size(); ++c) os << (c ? "," : "") << names[c];
           os << "\n";
-          std::string row;
+          CsvRow row;
+          char* const begin = row.reserve(1 + cols.size());
+          const auto& values = r.values[j];
           for (size_t k : rows) {
-            row.clear();
-            appendCsvNumber(row, t[k], 10);
+            char* o = writeCsvNumber(begin, t[k], 10);
             for (size_t c : cols) {
-              row += ',';
-              appendCsvNumber(row, r.values[j][c][k], 10);
+              *o++ = ',';
+              o = writeCsvNumber(o, values[c][k], 10);
             }
-            row += '\n';
-            os.write(row.data(), static_cast<std::streamsize>(row.size()));
+            *o++ = '\n';
+            os.write(begin, o - begin);
           }
         });
         writeUnitsSidecar(path, names, units);

@@ -217,7 +217,8 @@ TEST(CsvNumbers, FastPathPrintsExactlyWhatToCharsPrints) {
     appendCsvNumber(row, v, digits);
     const std::string want = reference(v, digits);
     ++checked;
-    if (row != want && differ++ == 0)
+    // (and within the length that row buffers reserve per number)
+    if ((row != want || row.size() > kCsvNumberLength) && differ++ == 0)
       first_bad = std::to_string(digits) + " digits: " + row + " instead of " + want;
   };
   std::mt19937_64 rng(20261220);

@@ -58,8 +58,8 @@ TEST_P(Formulation, ProjectedMassMatrixEqualsBruteForce) {
       const int n = model_.bodies[b].node;
       if (n < 0) continue;
       const Vec6<double>& Z = d.Z[static_cast<size_t>(n)];
-      Jb[b].block(0, c, 3, 1) = Z.head<3>() + Z.tail<3>().cross(d.c[b]);  // v_G
-      Jb[b].block(3, c, 3, 1) = Z.tail<3>();                             // ω
+      Jb[b].block<3, 1>(0, c) = Z.head<3>() + Z.tail<3>().cross(d.c[b]);  // v_G
+      Jb[b].block<3, 1>(3, c) = Z.tail<3>();                             // ω
     }
   }
   MatX<double> M = MatX<double>::Zero(ni, ni);

@@ -43,6 +43,7 @@ double value(const Eigen::AutoDiffScalar<D>& x) { return x.value(); }
 template <int W>
 struct ForwardAD<ForwardN<W>> {
   static constexpr bool is = true;
+  static constexpr bool fixed_width = true;
   static constexpr int directions() { return W; }
 };
 template <int W>

@@ -24,13 +24,16 @@ S select(bool cond, const S& a, const S& b) { return cond ? a : b; }
 
 // Forward-mode scalars (adtl::adouble here, camber::Fwd in forward_ad.hpp): whether S is one, its
 // number of directions, and the derivative along direction j.
+// fixed_width: the directions are an Eigen vector of compile-time size (x.derivatives()).
 template <class S>
 struct ForwardAD {
   static constexpr bool is = false;
+  static constexpr bool fixed_width = false;
 };
 template <>
 struct ForwardAD<adtl::adouble> {
   static constexpr bool is = true;
+  static constexpr bool fixed_width = false;
   static int directions() { return static_cast<int>(adtl::getNumDir()); }
 };
 inline double derivative(const adtl::adouble& x, int j) { return x.getADValue(static_cast<size_t>(j)); }

@@ -269,7 +269,7 @@ void computeForces(Data<S>& d) {
   for (size_t i = 0; i < m.bodies.size(); ++i) {
     d.F[i].setZero();
     const Vec3<S> f = d.mass[i] * d.gravity;
-    d.F[i] << f, d.c[i].cross(f);
+    d.F[i] = stack<S>(f, d.c[i].cross(f));
   }
   d.Qjoint.setZero();
   controllerTorques(d);

@@ -19,6 +19,174 @@
 namespace camber {
 
 namespace {
+// Debian 12's SUNDIALS 6.4.1 is compiled without optimisation (-O0: every variable through
+// memory, some 18 instructions per element of a vector sum). Its serial vector kernels were 15 %
+// of a 19-parameter sensitivity run (one vector per parameter in every corrector iteration and
+// error test), its dense matrix copy and shift 1.6 % of the plain bumps. The same operations,
+// element by element with the same special cases and in the same order (so the same rounding:
+// outputs byte-identical), compiled with Camber's flags, take their place in the operation
+// tables: of the state vector, which CVODES clones for all its own vectors and the
+// sensitivities, of the vectors made for dense output, and of the Newton matrix.
+namespace kernels {
+double* data(N_Vector v) { return NV_DATA_S(v); }
+sunindextype size(N_Vector v) { return NV_LENGTH_S(v); }
+
+// y <- a x + y
+void axpy(double a, N_Vector x, N_Vector y) {
+  const double* xd = data(x);
+  double* yd = data(y);
+  const sunindextype n = size(x);
+  if (a == 1.0) {
+    for (sunindextype i = 0; i < n; ++i) yd[i] += xd[i];
+  } else if (a == -1.0) {
+    for (sunindextype i = 0; i < n; ++i) yd[i] -= xd[i];
+  } else {
+    for (sunindextype i = 0; i < n; ++i) yd[i] += a * xd[i];
+  }
+}
+
+// z = a x + b y, with N_VLinearSum_Serial's special cases in its order.
+void linearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
+  if (b == 1.0 && z == y) return axpy(a, x, y);
+  if (a == 1.0 && z == x) return axpy(b, y, x);
+  const sunindextype n = size(x);
+  const double *xd = data(x), *yd = data(y);
+  double* zd = data(z);
+  if (a == 1.0 && b == 1.0) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i] + yd[i];
+  } else if ((a == 1.0 && b == -1.0) || (a == -1.0 && b == 1.0)) {
+    const double* p = a == 1.0 ? xd : yd;  // the one with +1
+    const double* m = a == 1.0 ? yd : xd;
+    for (sunindextype i = 0; i < n; ++i) zd[i] = p[i] - m[i];
+  } else if (a == 1.0 || b == 1.0) {
+    const double c = a == 1.0 ? b : a;
+    const double* v1 = a == 1.0 ? yd : xd;  // scaled by c
+    const double* v2 = a == 1.0 ? xd : yd;
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * v1[i] + v2[i];
+  } else if (a == -1.0 || b == -1.0) {
+    const double c = a == -1.0 ? b : a;
+    const double* v1 = a == -1.0 ? yd : xd;
+    const double* v2 = a == -1.0 ? xd : yd;
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * v1[i] - v2[i];
+  } else if (a == b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] + yd[i]);
+  } else if (a == -b) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * (xd[i] - yd[i]);
+  } else {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
+  }
+}
+
+void constant(double c, N_Vector z) {
+  double* zd = data(z);
+  for (sunindextype i = 0, n = size(z); i < n; ++i) zd[i] = c;
+}
+
+// z = c x (N_VScale_Serial: in place, copy, negation, product).
+void scale(double c, N_Vector x, N_Vector z) {
+  const sunindextype n = size(x);
+  const double* xd = data(x);
+  double* zd = data(z);
+  if (z == x) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] *= c;
+  } else if (c == 1.0) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = xd[i];
+  } else if (c == -1.0) {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = -xd[i];
+  } else {
+    for (sunindextype i = 0; i < n; ++i) zd[i] = c * xd[i];
+  }
+}
+
+template <class F>
+void map(N_Vector x, N_Vector z, F f) {
+  const double* xd = data(x);
+  double* zd = data(z);
+  for (sunindextype i = 0, n = size(x); i < n; ++i) zd[i] = f(xd[i]);
+}
+void absolute(N_Vector x, N_Vector z) { map(x, z, [](double v) { return std::abs(v); }); }
+void inverse(N_Vector x, N_Vector z) { map(x, z, [](double v) { return 1.0 / v; }); }
+void addConstant(N_Vector x, double b, N_Vector z) { map(x, z, [b](double v) { return v + b; }); }
+void product(N_Vector x, N_Vector y, N_Vector z) {
+  const double *xd = data(x), *yd = data(y);
+  double* zd = data(z);
+  for (sunindextype i = 0, n = size(x); i < n; ++i) zd[i] = xd[i] * yd[i];
+}
+
+// Σ (x_i w_i)², summed in order.
+double weightedSquareSum(N_Vector x, N_Vector w) {
+  const double *xd = data(x), *wd = data(w);
+  double sum = 0.0;
+  for (sunindextype i = 0, n = size(x); i < n; ++i) {
+    const double p = xd[i] * wd[i];
+    sum += p * p;
+  }
+  return sum;
+}
+double weightedRmsNorm(N_Vector x, N_Vector w) {
+  const double q = weightedSquareSum(x, w) / static_cast<double>(size(x));
+  return q <= 0.0 ? 0.0 : std::sqrt(q);
+}
+double maxNorm(N_Vector x) {
+  const double* xd = data(x);
+  double m = 0.0;
+  for (sunindextype i = 0, n = size(x); i < n; ++i) m = std::max(m, std::abs(xd[i]));
+  return m;
+}
+
+void install(N_Vector v) {
+  v->ops->nvlinearsum = linearSum;
+  v->ops->nvconst = constant;
+  v->ops->nvscale = scale;
+  v->ops->nvabs = absolute;
+  v->ops->nvinv = inverse;
+  v->ops->nvaddconst = addConstant;
+  v->ops->nvprod = product;
+  v->ops->nvwsqrsumlocal = weightedSquareSum;
+  v->ops->nvwrmsnorm = weightedRmsNorm;
+  v->ops->nvmaxnorm = maxNorm;
+}
+
+// The dense Newton matrix: A = c A + I (SUNMatScaleAddI_Dense) and B = A (SUNMatCopy_Dense).
+int scaleAddIdentity(double c, SUNMatrix A) {
+  const sunindextype rows = SUNDenseMatrix_Rows(A), cols = SUNDenseMatrix_Columns(A);
+  double* a = SUNDenseMatrix_Data(A);
+  for (sunindextype j = 0; j < cols; ++j)
+    for (sunindextype i = 0; i < rows; ++i) {
+      double& e = a[j * rows + i];
+      e *= c;
+      if (i == j) e += 1.0;
+    }
+  return SUNMAT_SUCCESS;
+}
+int copyMatrix(SUNMatrix A, SUNMatrix B) {
+  if (SUNDenseMatrix_Rows(A) != SUNDenseMatrix_Rows(B) || SUNDenseMatrix_Columns(A) != SUNDenseMatrix_Columns(B))
+    return SUNMAT_ILL_INPUT;
+  std::memcpy(SUNDenseMatrix_Data(B), SUNDenseMatrix_Data(A),
+              sizeof(double) * static_cast<size_t>(SUNDenseMatrix_LData(A)));
+  return SUNMAT_SUCCESS;
+}
+// Clones (CVODES keeps the last Jacobian in one) get the same table. SUNDIALS' own clone, read
+// off the first dense matrix installed (a thread-safe static: engines run in several threads).
+using CloneFn = SUNMatrix (*)(SUNMatrix);
+CloneFn denseClone(CloneFn first = nullptr) {
+  static const CloneFn original = first;
+  return original;
+}
+void install(SUNMatrix A);
+SUNMatrix cloneMatrix(SUNMatrix A) {
+  SUNMatrix B = denseClone()(A);
+  if (B) install(B);
+  return B;
+}
+void install(SUNMatrix A) {
+  if (A->ops->clone != cloneMatrix) denseClone(A->ops->clone);
+  A->ops->clone = cloneMatrix;
+  A->ops->scaleaddi = scaleAddIdentity;
+  A->ops->copy = copyMatrix;
+}
+}  // namespace kernels
+
 // CVODES's Newton matrix I - γ ∂f/∂y factored and solved by Eigen's partial-pivoting LU, a
 // SUNDIALS direct linear solver of our own. SUNDIALS' dense solver is unvectorised scalar C: its
 // solves (one per Newton iteration, and with forward sensitivities one per parameter in each
@@ -180,6 +348,7 @@ CvodesIntegrator::CvodesIntegrator(OdeSystem& sys, const IntegratorOptions& opt)
   p_->n = sys.size();
   if (SUNContext_Create(nullptr, &p_->ctx) != 0) throw NumericalError(0.0, "cannot create SUNDIALS context");
   p_->y = N_VNew_Serial(p_->n > 0 ? p_->n : 1, p_->ctx);
+  kernels::install(p_->y);
 }
 
 CvodesIntegrator::~CvodesIntegrator() {
@@ -201,6 +370,7 @@ void CvodesIntegrator::init(double t0, const double* y0, double t_stop) {
   p.check(CVodeSetErrHandlerFn(p.mem, Impl::errHandler, &p), "CVodeSetErrHandlerFn");
   p.setTolerances();
   p.A = SUNDenseMatrix(p.n, p.n, p.ctx);
+  kernels::install(p.A);
   p.LS = EigenDenseSolver::create(p.ctx);
   if (!p.LS) throw NumericalError(t0, "cannot create the linear solver");
   p.check(CVodeSetLinearSolver(p.mem, p.LS, p.A), "CVodeSetLinearSolver");
@@ -250,6 +420,7 @@ void CvodesIntegrator::interpolateSensitivities(double t, std::vector<std::vecto
   s.assign(static_cast<size_t>(p.ns), std::vector<double>(static_cast<size_t>(p.n)));
   for (int j = 0; j < p.ns; ++j) {
     N_Vector v = N_VMake_Serial(p.n, s[static_cast<size_t>(j)].data(), p.ctx);
+    kernels::install(v);
     const int flag = CVodeGetSensDky1(p.mem, t, 0, j, v);
     N_VDestroy(v);
     if (flag < 0) throw NumericalError(t, std::string("sensitivity dense output failed: ") + flagName(flag));
@@ -265,6 +436,7 @@ void CvodesIntegrator::reinitSensitivities(const std::vector<std::vector<double>
 
 void CvodesIntegrator::interpolate(double t, double* y) const {
   N_Vector v = N_VMake_Serial(p_->n, y, p_->ctx);
+  kernels::install(v);
   const int flag = CVodeGetDky(p_->mem, t, 0, v);
   N_VDestroy(v);
   if (flag < 0) throw NumericalError(t, std::string("dense output failed: ") + flagName(flag));

@@ -19,15 +19,16 @@ void writeResultsCsv(const std::string& path, const SimulationResult& r) {
     for (size_t c = 0; c < r.channels.size(); ++c) os << (c ? "," : "") << r.channels[c].name;
     os << '\n';
     const size_t n = r.channels.empty() ? 0 : r.channels[0].values.size();
-    std::string row;
+    CsvRow row;
+    char* const begin = row.reserve(r.channels.size());
     for (size_t i = 0; i < n; ++i) {
-      row.clear();
+      char* o = begin;
       for (size_t c = 0; c < r.channels.size(); ++c) {
-        if (c) row += ',';
-        appendCsvNumber(row, r.channels[c].values[i], 12);
+        o = writeCsvNumber(o, r.channels[c].values[i], 12);
+        *o++ = ',';
       }
-      row += '\n';
-      os.write(row.data(), static_cast<std::streamsize>(row.size()));
+      if (o != begin) o[-1] = '\n';
+      os.write(begin, o - begin);
     }
   });
 }
@@ -54,15 +55,18 @@ double scaled(double a, int k) {
 // 1e66 at 12 digits; the sensitivities a run writes reach 1e-30): rounding to the nearest
 // integer is monotonic, so m's fraction above (below) one half by more than its error means the
 // exact value's is too. Only a fraction within a few ulps of one half is left undecided: then
-// false, and the caller takes std::to_chars.
+// nullptr, and the caller takes std::to_chars. Written at `out` (kCsvNumberRoom bytes: the
+// digits are moved 12 at a time); returns the end.
 // Some 6 times fewer instructions than libstdc++'s to_chars with a precision (a coach run
 // writes 175 000 numbers; they were 13 % of `camber simulate`). Identical output: a test
 // compares the two over millions of values and every near-tie.
-bool appendFast(std::string& row, double v, int digits) {
-  if (digits < 1 || digits > 12 || !std::isfinite(v)) return false;
+char* fastNumber(char* out, double v, int digits) {
+  if (digits < 1 || digits > 12 || !std::isfinite(v)) return nullptr;
   if (v == 0.0) {
-    row += std::signbit(v) ? "-0" : "0";
-    return true;
+    out[0] = '-';
+    out += std::signbit(v);
+    *out = '0';
+    return out + 1;
   }
   const double a = std::fabs(v);
   // floor(log10 a) is floor(e2 · log10 2) or one more, e2 the binary exponent (from the bits:
@@ -73,9 +77,9 @@ bool appendFast(std::string& row, double v, int digits) {
   int e = (e2 * 1233) >> 12;
   double m = 0;
   for (int pass = 0;; ++pass) {
-    if (pass == 3) return false;
+    if (pass == 3) return nullptr;
     const int k = digits - 1 - e;
-    if (k > 66 || k < -66) return false;
+    if (k > 66 || k < -66) return nullptr;
     m = scaled(a, k);
     if (m >= kPow10[digits]) {
       ++e;
@@ -87,7 +91,7 @@ bool appendFast(std::string& row, double v, int digits) {
   }
   std::uint64_t n = static_cast<std::uint64_t>(m);  // m < 1e12: exact floor
   const double frac = m - static_cast<double>(n);
-  if (std::fabs(frac - 0.5) <= 4.0 * m * std::numeric_limits<double>::epsilon()) return false;
+  if (std::fabs(frac - 0.5) <= 4.0 * m * std::numeric_limits<double>::epsilon()) return nullptr;
   if (frac > 0.5) ++n;
   if (n == static_cast<std::uint64_t>(kPow10[digits])) {
     n /= 10;
@@ -99,7 +103,11 @@ bool appendFast(std::string& row, double v, int digits) {
       "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
       "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
       "8081828384858687888990919293949596979899";
-  char dg[12];
+  // dg: the 12 digits, left-aligned, then '0' padding, so that every copy below can move a fixed
+  // 12 bytes (one or two wide moves instead of a loop per character) and advance by the count
+  // it needs; buf has room for the overshoot.
+  char dg[24];
+  std::memset(dg + 12, '0', 12);
   {
     std::uint64_t x = n * static_cast<std::uint64_t>(kPow10[12 - digits]);  // 12 digits, left-aligned
     const std::uint32_t hi = static_cast<std::uint32_t>(x / 1000000), lo = static_cast<std::uint32_t>(x % 1000000);
@@ -114,45 +122,58 @@ bool appendFast(std::string& row, double v, int digits) {
   }
   int len = digits;
   while (len > 1 && dg[len - 1] == '0') --len;
-  char buf[40];  // sign, 12 digits, point, up to 4 leading zeros or an exponent
-  char* o = buf;
-  if (v < 0) *o++ = '-';
+  char* o = out;  // sign, 12 digits, point, up to 4 leading zeros or an exponent, and the overshoot
+  *o = '-';
+  o += v < 0;
   if (e >= -4 && e < digits) {
     if (e >= 0) {
-      for (int i = 0; i <= e; ++i) *o++ = i < len ? dg[i] : '0';
+      // dg[0..e] (zeros past len), then the fraction dg[e+1..len) if any.
+      std::memcpy(o, dg, 12);
+      o += e + 1;
       if (len > e + 1) {
-        *o++ = '.';
-        for (int i = e + 1; i < len; ++i) *o++ = dg[i];
+        *o = '.';
+        std::memcpy(o + 1, dg + e + 1, 12);
+        o += 1 + (len - e - 1);
       }
     } else {
-      *o++ = '0';
-      *o++ = '.';
-      for (int i = 0; i < -e - 1; ++i) *o++ = '0';
-      for (int i = 0; i < len; ++i) *o++ = dg[i];
+      // "0." and -e-1 zeros (at most 3), then the digits.
+      std::memcpy(o, "0.000", 5);
+      o += 1 - e;
+      std::memcpy(o, dg, 12);
+      o += len;
     }
   } else {
     *o++ = dg[0];
     if (len > 1) {
-      *o++ = '.';
-      for (int i = 1; i < len; ++i) *o++ = dg[i];
+      *o = '.';
+      std::memcpy(o + 1, dg + 1, 12);
+      o += len;
     }
     *o++ = 'e';
     *o++ = e < 0 ? '-' : '+';
     const int x = e < 0 ? -e : e;  // |e| < 100 here (|k| ≤ 66)
-    *o++ = static_cast<char>('0' + x / 10);
-    *o++ = static_cast<char>('0' + x % 10);
+    std::memcpy(o, kPairs + 2 * x, 2);
+    o += 2;
   }
-  row.append(buf, o);  // (no resize: its zero fill cost as much as the digits)
-  return true;
+  return o;
 }
 
 }  // namespace
 
+char* writeCsvNumber(char* out, double v, int digits) {
+  if (char* end = fastNumber(out, v, digits)) return end;
+  return std::to_chars(out, out + kCsvNumberRoom, v, std::chars_format::general, digits).ptr;
+}
+
 void appendCsvNumber(std::string& row, double v, int digits) {
-  if (appendFast(row, v, digits)) return;
-  char buf[40];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
-  row.append(buf, res.ptr);
+  char buf[kCsvNumberRoom];
+  row.append(buf, writeCsvNumber(buf, v, digits));
+}
+
+char* CsvRow::reserve(size_t numbers) {
+  const size_t need = numbers * (kCsvNumberLength + 1) + kCsvNumberRoom + 1;
+  if (buf_.size() < need) buf_.resize(need);
+  return buf_.data();
 }
 
 void writeUnitsSidecar(const std::string& csv_path, const std::vector<std::string>& names,

@@ -195,11 +195,11 @@ void nodeFrames(Data<S>& d) {
         d.R[k] = Rp * rotationAbout<S>(a, q);
         const Vec3<S> rg = Rp * r + pp;
         d.p[k] = rg - d.R[k] * r;
-        d.b[k] << rg.cross(u), u;
+        d.b[k] = stack<S>(rg.cross(u), u);
       } else {
         d.R[k] = Rp;
         d.p[k] = pp + u * q;
-        d.b[k] << u, Vec3<S>::Zero();
+        d.b[k] = stack<S>(u, Vec3<S>::Zero());
       }
       continue;
     }
@@ -211,11 +211,11 @@ void nodeFrames(Data<S>& d) {
       d.R[k] = Rp * Rot;
       const Vec3<S> rg = timesConstant(Rp, r) + pp;  // the joint point in ground
       d.p[k] = rg - timesConstant(d.R[k], r);
-      d.b[k] << rg.cross(u), u;  // b = [r × u; u]
+      d.b[k] = stack<S>(rg.cross(u), u);  // b = [r × u; u]
     } else {
       d.R[k] = Rp;
       d.p[k] = pp + u * q;
-      d.b[k] << u, Vec3<S>::Zero();  // b = [u; 0]
+      d.b[k] = stack<S>(u, Vec3<S>::Zero());  // b = [u; 0]
     }
   }
 }
@@ -289,9 +289,9 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
         const Vec3<S> dv = Pb - Pa;
         d.phi(r) = dv.dot(n);
         if (!jacobian) break;
-        ja << -n, -Pa.cross(n);
-        jb << n, Pb.cross(n);
-        jc << Vec3<S>::Zero(), n.cross(dv);
+        ja = stack<S>(-n, -Pa.cross(n));
+        jb = stack<S>(n, Pb.cross(n));
+        jc = stack<S>(Vec3<S>::Zero(), n.cross(dv));
         addJacobianRow(d, r, cr.a, ja);
         addJacobianRow(d, r, cr.b, jb);
         addJacobianRow(d, r, cr.c, jc);
@@ -303,8 +303,8 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
         const Vec3<S> v = worldVector(d, cr.b, cr.v);
         d.phi(r) = u.dot(v) - S(cr.value);
         if (!jacobian) break;
-        ja << Vec3<S>::Zero(), u.cross(v);
-        jb << Vec3<S>::Zero(), v.cross(u);
+        ja = stack<S>(Vec3<S>::Zero(), u.cross(v));
+        jb = stack<S>(Vec3<S>::Zero(), v.cross(u));
         addJacobianRow(d, r, cr.a, ja);
         addJacobianRow(d, r, cr.b, jb);
         break;
@@ -317,8 +317,8 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
         const S& L = d.row_length[i];
         d.phi(r) = S(0.5) * (dv.dot(dv) - L * L);
         if (!jacobian) break;
-        ja << -dv, -Pa.cross(dv);
-        jb << dv, Pb.cross(dv);
+        ja = stack<S>(-dv, -Pa.cross(dv));
+        jb = stack<S>(dv, Pb.cross(dv));
         addJacobianRow(d, r, cr.a, ja);
         addJacobianRow(d, r, cr.b, jb);
         break;
@@ -378,6 +378,27 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       VecX<double> bv(nr);
       for (Eigen::Index i = 0; i < nr; ++i) bv(i) = value(b(i));
       const VecX<double> xv = transposed ? VecX<double>(d.lu_value->solveTransposed(bv)) : VecX<double>(d.lu_value->solve(bv));
+      if constexpr (ForwardAD<S>::fixed_width) {
+        // The same arithmetic on whole tangent vectors (Eigen's fixed-size columns) instead of
+        // AD scalars and one accessor call per direction: r_i = db_i - Σ_k x_k dA_ik.
+        constexpr int W = ForwardAD<S>::directions();
+        using Tangent = Eigen::Matrix<double, W, 1>;
+        MatX<double> r(nr, W);
+        for (Eigen::Index i = 0; i < nr; ++i) {
+          Tangent acc = Tangent::Zero();
+          for (Eigen::Index k = 0; k < nr; ++k) {
+            const int row = rows[static_cast<size_t>(transposed ? k : i)];
+            const int col = dep[static_cast<size_t>(transposed ? i : k)];
+            if (usesEntry(d, row, col)) acc += d.phi_z(row, col).derivatives() * xv(k);
+          }
+          r.row(i) = (b(i).derivatives() - acc).transpose();
+        }
+        if (transposed) r = d.lu_value->solveTransposed(r);
+        else d.lu_value->solveInPlace(r);
+        VecX<S> x(nr);
+        for (Eigen::Index i = 0; i < nr; ++i) x(i) = S(xv(i), r.row(i).transpose());
+        return x;
+      }
       // A x (or Aᵀ x) with x passive: its derivatives are dA x.
       VecX<S> Ax(nr);
       for (Eigen::Index i = 0; i < nr; ++i) {
@@ -713,9 +734,7 @@ template <class S>
 Vec6<S> bodyInertiaTimes(const S& mass, const Vec3<S>& c, const Mat3<S>& JG, const Vec6<S>& A) {
   const Vec3<S> al = A.template tail<3>();
   const Vec3<S> f = mass * (A.template head<3>() + al.cross(c));
-  Vec6<S> out;
-  out << f, c.cross(f) + JG * al;
-  return out;
+  return stack<S>(f, c.cross(f) + JG * al);
 }
 
 // Velocity terms of body i about the ground origin, h = [m ω×v_G; c × (m ω×v_G) + ω × J_G ω]
@@ -726,9 +745,7 @@ Vec6<S> velocityTerms(const Data<S>& d, size_t i) {
   const Vec3<S> w = d.Z[k].template tail<3>();
   const Vec3<S> vG = d.Z[k].template head<3>() + w.cross(d.c[i]);
   const Vec3<S> fi = d.mass[i] * w.cross(vG);
-  Vec6<S> h;
-  h << fi, d.c[i].cross(fi) + w.cross(d.J[i] * w);
-  return h;
+  return stack<S>(fi, d.c[i].cross(fi) + w.cross(d.J[i] * w));
 }
 
 // Composite inertias tip to base and the tree mass matrix M_ij = b_iᵀ M̄_j b_j for i on the
@@ -774,8 +791,7 @@ void compositeMass(Data<S>& d) {
     // w = M̄_j b_j = [m b_v - h × b_ω; h × b_v + I_O b_ω].
     const auto& ci = d.Mbar[j];
     const Vec3<S> bv = d.b[j].template head<3>(), bw = d.b[j].template tail<3>();
-    Vec6<S> w;
-    w << ci.m * bv - ci.h.cross(bw), ci.h.cross(bv) + ci.I * bw;
+    const Vec6<S> w = stack<S>(ci.m * bv - ci.h.cross(bw), ci.h.cross(bv) + ci.I * bw);
     for (int i : m.nodes[j].path) {
       const S mij = d.b[static_cast<size_t>(i)].dot(w);
       d.Mz(i, static_cast<Eigen::Index>(j)) = mij;

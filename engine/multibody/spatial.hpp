@@ -17,6 +17,17 @@ template <class S> using Mat6 = Eigen::Matrix<S, 6, 6>;
 template <class S> using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 template <class S> using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
 
+// The 6-vector [top; bottom] of two 3-vectors (expressions allowed). Fixed-size halves: a comma
+// initializer writes through dynamic-size blocks, whose vectorised path GCC 12 flags with false
+// -Warray-bounds warnings under AVX (and which cost a size test per half).
+template <class S, class A, class B>
+Vec6<S> stack(const A& top, const B& bottom) {
+  Vec6<S> v;
+  v.template head<3>() = top;
+  v.template tail<3>() = bottom;
+  return v;
+}
+
 // Skew-symmetric matrix: skew(a) b = a × b.
 template <class S>
 Mat3<S> skew(const Vec3<S>& a) {

@@ -23,8 +23,9 @@ cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWith
   || { cat build-fuzz-configure.log; exit 2; }
 cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
 
-status=0
-for t in "${targets[@]}"; do
+# One target: its corpus, its run, the re-runs of its slow units; exit status 1 on a finding.
+fuzz_target() {
+  local t=$1 failed=0
   corpus=build-fuzz/corpus/$t findings=build-fuzz/findings/$t
   mkdir -p "$corpus" "$findings"
   case $t in
@@ -45,7 +46,7 @@ for t in "${targets[@]}"; do
       grep -E "^Done [0-9]+ runs|stat::number_of_executed_units|ERROR|SUMMARY" || true
   if ! grep -qE "^Done [0-9]+ runs" build-fuzz/fuzz-"$t".log; then
     echo "fuzz.sh: $t did not complete its run (see build-fuzz/fuzz-$t.log)"
-    status=1
+    failed=1
   fi
   # A slow unit or a timeout is re-run alone, twice: one that then finishes within the time
   # limit both times was a stall of this shared machine (libFuzzer once reported an 18 s unit
@@ -71,7 +72,27 @@ for t in "${targets[@]}"; do
   done
   if ls "$findings"/* > /dev/null 2>&1; then
     echo "fuzz.sh: $t FOUND: $(ls "$findings")"
-    status=1
+    failed=1
   fi
+  return $failed
+}
+
+# The targets run side by side, one per processor (each libFuzzer run is single-threaded): on
+# the 2-core CI machine the five minutes of fuzzing take three. Each target's report is printed
+# whole when it ends.
+status=0
+running=()
+finish() {  # waits for the oldest running target and prints its report
+  local pid=${running[0]%%:*} t=${running[0]#*:}
+  running=("${running[@]:1}")
+  if ! wait "$pid"; then status=1; fi
+  cat build-fuzz/fuzz-"$t".report
+}
+for t in "${targets[@]}"; do
+  mkdir -p build-fuzz
+  fuzz_target "$t" > build-fuzz/fuzz-"$t".report 2>&1 &
+  running+=("$!:$t")
+  if [ ${#running[@]} -ge "$(nproc)" ]; then finish; fi
 done
+while [ ${#running[@]} -gt 0 ]; do finish; done
 exit $status

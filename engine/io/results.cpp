@@ -105,7 +105,7 @@ char* fastNumber(char* out, double v, int digits) {
       "8081828384858687888990919293949596979899";
   // dg: the 12 digits, left-aligned, then '0' padding, so that every copy below can move a fixed
   // 12 bytes (one or two wide moves instead of a loop per character) and advance by the count
-  // it needs; buf has room for the overshoot.
+  // it needs; `out` has room for the overshoot (kCsvNumberRoom).
   char dg[24];
   std::memset(dg + 12, '0', 12);
   {

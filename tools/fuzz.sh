@@ -2,7 +2,8 @@
 # Fuzzes Camber's input readers with libFuzzer (clang from Debian), AddressSanitizer,
 # UndefinedBehaviorSanitizer and -fsanitize=float-cast-overflow.
 #   bash tools/fuzz.sh [SECONDS] [TARGET...]      (default: 60 s each; model maneuver tir project cli)
-# Builds into build-fuzz/, seeds each corpus from the bundled models, maneuvers, projects and
+# Builds into build-fuzz/ (line tables only for the sanitizers' stack traces: full debug info of the
+# AD units was minutes of the CI run), seeds each corpus from the bundled models, maneuvers, projects and
 # .tir files, runs each target for SECONDS and keeps what it finds in build-fuzz/findings/TARGET/
 # (crash-*, leak-*, timeout-*, slow-unit-*: reproduce with build-fuzz/tests/fuzz/fuzz_TARGET FILE;
 # slow units and timeouts that finish in time when re-run alone go to build-fuzz/stalls/TARGET/).
@@ -19,6 +20,7 @@ targets=("$@")
 . tools/apt_missing.sh
 apt_install_missing clang libclang-rt-14-dev
 cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMBER_FUZZ=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -gline-tables-only -DNDEBUG" \
   -DCAMBER_BUILD_GUI=OFF -DCAMBER_BUILD_TESTS=OFF -DCAMBER_BUILD_BENCH=OFF > build-fuzz-configure.log 2>&1 \
   || { cat build-fuzz-configure.log; exit 2; }
 cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]/#/fuzz_}"

@@ -10,6 +10,10 @@
 //                              as SensitivityMethod::Tape records it): the retape cost
 //   ad/tape-fov_forward        replaying the tape in vector forward mode (fov_forward), 19
 //                              directions, with the replay's validity check
+//   ad/tape-reverse            one reverse sweep of the same tape (zos_forward + fos_reverse):
+//                              λᵀ [∂f/∂y, ∂f/∂b] for a weight vector λ, the gradient an adjoint
+//                              method needs at every backward right-hand side, 19 parameters
+//   ad/tape-reverse-all        the same with every parameter of the coach on the tape
 //
 // The default sensitivity path (SensitivityMethod::ImplicitDynamics, traceless) is cheaper than
 // traceless-fullAD; its cost per call is measured in integrated runs by bench_sensitivity.
@@ -172,6 +176,25 @@ void benchTapeForward(benchmark::State& state) {
   state.counters["valid"] = ok ? 1 : 0;
 }
 
+// One reverse sweep: λᵀ [∂f/∂y, ∂f/∂b] with λ = 1 (args: 0 the design parameters, 1 all).
+void benchTapeReverse(benchmark::State& state) {
+  Setup& s = setup();
+  std::vector<int> params = s.params;
+  if (state.range(0) == 1) params = selectParameters(s.model, {"all"});
+  TapedRhs tape(s.model, params, 4);
+  tape.record(s.d, 0.0);
+  TapeCase c(s);
+  const std::vector<double> lambda(c.y.size(), 1.0);
+  std::vector<double> g(c.y.size() + params.size());
+  bool ok = true;
+  for (auto _ : state) {
+    ok = tape.gradient(c.y.data(), c.f.data(), lambda.data(), g.data()) && ok;
+    benchmark::DoNotOptimize(g.data());
+  }
+  state.counters["parameters"] = static_cast<double>(params.size());
+  state.counters["valid"] = ok ? 1 : 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -216,12 +239,29 @@ int main(int argc, char** argv) {
         worst = std::max(worst, std::abs(derivative(f.zdd_i(static_cast<Eigen::Index>(i)), static_cast<int>(j)) -
                                          a.zdd_i(static_cast<Eigen::Index>(i)).getADValue(j)));
     std::printf("forward (Fwd) vs traceless derivatives: max difference %.3g of max %.3g\n", worst, scale);
+    // The reverse sweep against the forward replay: λᵀ (∂f/∂b_j) for λ = 1.
+    const std::vector<double> lambda(c.y.size(), 1.0);
+    std::vector<double> g(c.y.size() + np);
+    if (!tape.gradient(c.y.data(), c.f.data(), lambda.data(), g.data())) {
+      std::fprintf(stderr, "bench_ad_modes: the reverse sweep rejected the state the tape was recorded at\n");
+      return 1;
+    }
+    worst = scale = 0;
+    for (size_t j = 0; j < np; ++j) {
+      double fwd = 0;
+      for (double v : c.sdot[j]) fwd += v;
+      worst = std::max(worst, std::abs(fwd - g[c.y.size() + j]));
+      scale = std::max(scale, std::abs(fwd));
+    }
+    std::printf("tape reverse vs forward, 1^T df/db: max difference %.3g of max %.3g\n", worst, scale);
   }
   benchmark::RegisterBenchmark("ad/double", benchDouble)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/traceless-fullAD", benchTraceless)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/forward-fullAD", benchForward)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/tape-record", benchTapeRecord)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("ad/tape-fov_forward", benchTapeForward)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("ad/tape-reverse", benchTapeReverse)->Arg(0)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("ad/tape-reverse-all", benchTapeReverse)->Arg(1)->Unit(benchmark::kMicrosecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

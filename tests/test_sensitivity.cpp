@@ -240,6 +240,14 @@ TEST(Sensitivity, ImplicitDynamicsEqualsFullAD) {
   expectSameSensitivities(m, sel, a, b, 1e-6);
 }
 
+// The coach assembled and in steady straight running at the maneuver's speed: a run's start.
+void settleCoach(Data<double>& d, const Maneuver& man) {
+  assemble(d);
+  EquilibriumOptions eo;
+  eo.speed = man.speed;
+  solveEquilibrium(d, eo);
+}
+
 // The fixed-width forward types (Eigen's AutoDiffScalar, the default path's scalars) through the
 // whole coach evaluation (position Newton, velocities, tires, dampers, mass matrix, Cholesky)
 // against ADOL-C's traceless mode, at states along the bump run (tires on the bumps, dampers
@@ -253,10 +261,7 @@ TEST(ForwardMode, CoachDerivativesMatchAdolcTraceless) {
   const int np = static_cast<int>(sel.size());
   ASSERT_GT(np, kForwardDirections);  // the wide forward type needs two chunks
   Data<double> d(m);
-  assemble(d);
-  EquilibriumOptions eo;
-  eo.speed = man.speed;
-  solveEquilibrium(d, eo);
+  settleCoach(d, man);
   MultibodyOde ode(d, SolverOptions{});
   std::vector<double> y;
   ode.stateVector(y);
@@ -619,6 +624,92 @@ TEST(Sensitivity, CoachOptimizerDesignGradientMatchesFiniteDifferences) {
                   c->gradient[j], fd, std::abs(c->gradient[j] - fd) / std::abs(fd));
     }
   }
+}
+
+}  // namespace
+}  // namespace camber
+
+#include "engine/sensitivity/taped_rhs.hpp"
+
+namespace camber {
+namespace {
+
+// The tape's reverse sweep (TapedRhs::gradient: λᵀ [∂f/∂y, ∂f/∂b] in one fos_reverse, what an
+// adjoint method needs) against its vector forward replay (the columns of ∂f/∂y and ∂f/∂b,
+// checked against the traceless default by TapeEqualsTraceless), for several weight vectors,
+// with every parameter of the coach, at two states: each taped there. At the second state the
+// first tape is rejected by both the sweep and the replay alike: a comparison on the tape
+// changes (rc < 0) even for a motion of 1e-6 s along ẏ there (measured), so a reverse sweep
+// cannot count on reusing a tape from one state of a backward integration to the next.
+TEST(Sensitivity, TapeReverseSweepEqualsForwardReplay) {
+  const Maneuver man = coachManeuver("step-steer", 0.5, 1e-9);
+  const Model m = applyManeuver(loadModel(coachFile()), man);
+  const std::vector<int> params = selectParameters(m, {"all"});
+  Data<double> d(m);
+  settleCoach(d, man);
+  MultibodyOde ode(d, SolverOptions{});
+  std::vector<double> y;
+  ode.stateVector(y);
+  const size_t n = y.size(), np = params.size(), ni = d.part.indep.size();
+  // Away from equilibrium, where every damper sits on its breakpoint v = 0 (a knife edge for
+  // any branch test): the rates moved by up to 0.02 m/s (rad/s).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (size_t k = ni; k < 2 * ni; ++k) y[k] += 0.02 * u(rng);
+  std::vector<double> f(n);
+  ode.rhs(0.0, y.data(), f.data());
+  TapedRhs tape(m, params, 11);
+  tape.record(d, 0.0);
+  // Forward replay: columns of ∂f/∂y (unit seeds, in chunks of at most np directions: the tape's
+  // workspace width) and of ∂f/∂b (parameter seeds).
+  auto forwardColumns = [&](TapedRhs& t, const std::vector<double>& at, const std::vector<double>& fat) {
+    std::vector<std::vector<double>> cols(n + np, std::vector<double>(n, 0.0));
+    // State chunks over [0, n), then one chunk of the np parameter columns.
+    for (size_t c0 = 0; c0 < n + np; c0 = c0 < n ? std::min(c0 + np, n) : n + np) {
+      const bool params_chunk = c0 >= n;
+      const size_t cols_here = params_chunk ? np : std::min(np, n - c0);
+      std::vector<std::vector<double>> s(cols_here, std::vector<double>(n, 0.0));
+      std::vector<const double*> sp;
+      std::vector<double*> op;
+      for (size_t c = 0; c < cols_here; ++c) {
+        if (!params_chunk) s[c][c0 + c] = 1.0;
+        sp.push_back(s[c].data());
+        op.push_back(cols[c0 + c].data());
+      }
+      EXPECT_TRUE(t.replay(at.data(), fat.data(), sp.data(), params_chunk, op.data(), static_cast<int>(cols_here)));
+    }
+    return cols;
+  };
+  auto compare = [&](TapedRhs& t, const std::vector<double>& at, const std::vector<double>& fat, const char* where) {
+    const auto cols = forwardColumns(t, at, fat);
+    for (int trial = 0; trial < 3; ++trial) {
+      std::vector<double> lambda(n);
+      for (double& l : lambda) l = u(rng);
+      std::vector<double> g(n + np);
+      ASSERT_TRUE(t.gradient(at.data(), fat.data(), lambda.data(), g.data())) << where;
+      double worst = 0, scale = 0;
+      for (size_t c = 0; c < n + np; ++c) {
+        double ref = 0;
+        for (size_t k = 0; k < n; ++k) ref += lambda[k] * cols[c][k];
+        worst = std::max(worst, std::abs(g[c] - ref));
+        scale = std::max(scale, std::abs(ref));
+      }
+      EXPECT_GT(scale, 0.0);
+      EXPECT_LT(worst, 1e-11 * scale) << where << ", trial " << trial << ": " << worst << " of " << scale;
+    }
+  };
+  compare(tape, y, f, "recorded state");
+  std::vector<double> y2(n), f2(n);
+  for (size_t k = 0; k < n; ++k) y2[k] = y[k] + 1e-3 * f[k];
+  ode.rhs(0.0, y2.data(), f2.data());
+  std::vector<double> lambda(n, 1.0), g(n + np), s0(n, 0.0), out(n);
+  const double* sp = s0.data();
+  double* op = out.data();
+  const bool replayed = tape.replay(y2.data(), f2.data(), &sp, true, &op, 1);
+  EXPECT_EQ(tape.gradient(y2.data(), f2.data(), lambda.data(), g.data()), replayed);
+  TapedRhs second(m, params, 12);
+  second.record(d, 0.0);  // d holds the double evaluation at y2
+  compare(second, y2, f2, "moved state");
 }
 
 }  // namespace

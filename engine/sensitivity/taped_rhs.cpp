@@ -96,12 +96,7 @@ bool TapedRhs::replay(const double* y, const double* f, const double* const* s, 
     QuietStderr quiet;  // a changed comparison is reported through rc
     rc = fov_forward(tag_, mdep, n, ns, x_.data(), X_, yv_.data(), Y_);
   }
-  bool valid = rc >= 0;
-  for (int k = 0; valid && k < mdep; ++k) {
-    const double ref = f[ni_ + k];
-    valid = std::abs(yv_[static_cast<size_t>(k)] - ref) <= kReplayTolerance * (1.0 + std::abs(ref));
-  }
-  if (!valid) {
+  if (!reproduces(rc, f)) {
     ++rejections_;
     return false;
   }
@@ -112,6 +107,39 @@ bool TapedRhs::replay(const double* y, const double* f, const double* const* s, 
     }
     for (int c = 0; c < nc_; ++c) sdot[j][2 * ni_ + c] = Y_[ni_ + c][j];
   }
+  ++replays_;
+  return true;
+}
+
+bool TapedRhs::reproduces(int rc, const double* f) const {
+  bool valid = rc >= 0;
+  for (int k = 0; valid && k < ni_ + nc_; ++k) {
+    const double ref = f[ni_ + k];
+    valid = std::abs(yv_[static_cast<size_t>(k)] - ref) <= kReplayTolerance * (1.0 + std::abs(ref));
+  }
+  return valid;
+}
+
+bool TapedRhs::gradient(const double* y, const double* f, const double* lambda, double* g) {
+  if (!recorded_) return false;
+  const int nstate = 2 * ni_ + nc_, n = static_cast<int>(x_.size()), mdep = ni_ + nc_;
+  std::copy(y, y + nstate, x_.begin());
+  int rc = 0;
+  {
+    QuietStderr quiet;  // a changed comparison is reported through rc
+    rc = zos_forward(tag_, mdep, n, 1, x_.data(), yv_.data());
+  }
+  if (!reproduces(rc, f)) {
+    ++rejections_;
+    return false;
+  }
+  // ẏ = [ż_i; z̈_i; ẋ_c]: the tape's dependents are z̈_i and ẋ_c, weighed by λ's last two parts;
+  // the first part's ż_i = ż_i adds λ_1 to the gradient with respect to ż_i.
+  u_.assign(lambda + ni_, lambda + nstate);
+  gw_.resize(static_cast<size_t>(n));
+  fos_reverse(tag_, mdep, n, u_.data(), gw_.data());
+  std::copy(gw_.begin(), gw_.end(), g);
+  for (int i = 0; i < ni_; ++i) g[ni_ + i] += lambda[i];
   ++replays_;
   return true;
 }

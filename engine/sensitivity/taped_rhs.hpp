@@ -34,6 +34,12 @@ class TapedRhs {
   // when the tape is not valid at y (see above).
   bool replay(const double* y, const double* f, const double* const* s, bool seed_params, double* const* sdot,
               int ns);
+  // One reverse sweep (zos_forward keeping its values, then fos_reverse) at y: g = λᵀ [∂f/∂y,
+  // ∂f/∂b] (n_state + the tape's parameters), the gradient of the scalar λᵀ f(y; b) whatever the
+  // number of parameters: what an adjoint method's backward equation (λᵀ ∂f/∂y) and parameter
+  // quadrature (λᵀ ∂f/∂b) need. f is the double ẏ at y (the same validity check as replay).
+  // Returns false (g untouched) when the tape is not valid at y.
+  bool gradient(const double* y, const double* f, const double* lambda, double* g);
   // Forget the tape (its independents are the coordinates of a partition that has been
   // replaced): the next replay fails and the caller records a new tape.
   void invalidate() { recorded_ = false; }
@@ -51,8 +57,11 @@ class TapedRhs {
   double** X_ = nullptr;       // n × p seeds
   double** Y_ = nullptr;       // m × p tangents
   std::vector<double> yv_;     // replayed values
+  std::vector<double> u_, gw_; // reverse sweep: weights of the dependents, gradient
   long tapes_ = 0, replays_ = 0, rejections_ = 0;
   void freeWork();
+  // The replay at the current independents (rc from the forward sweep) reproduces f.
+  bool reproduces(int rc, const double* f) const;
 };
 
 }  // namespace camber

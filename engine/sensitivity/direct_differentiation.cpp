@@ -83,7 +83,7 @@ class SensitivityOde : public MultibodyOde {
     if (!holdsEvaluation(t, y)) evaluate(t, y);  // double: z̈_i and the Cholesky factor of M̂ at (t, y)
     chunks(ns, [&](auto& w, int c0, int cols) {
       seed(w, s, seed_params, c0, cols);
-      implicitDynamics(w, t, cols);
+      implicitDynamics(w, t, cols, false);  // ṡ needs z̈_i's derivatives only
       extract(w.a, s, sdot, c0, cols);
     });
   }
@@ -158,7 +158,7 @@ class SensitivityOde : public MultibodyOde {
     }
     chunks(ns, [&](auto& w, int c0, int cols) {
       seed(w, ptr.data(), true, c0, cols);
-      implicitDynamics(w, t, cols);
+      implicitDynamics(w, t, cols, true);
       visit(w.a, c0, cols);
     });
   }
@@ -194,10 +194,13 @@ class SensitivityOde : public MultibodyOde {
   // Position, velocity and force stages in AD; accelerations by the implicit function theorem
   // on Maggi's equations: G(z̈_i, y, b) = Rᵀ (M z̈ - Q) = 0, so dz̈_i = -M̂⁻¹ dG with M̂ = Rᵀ M R
   // factorized by the double evaluation at the same state and dG from AD at the double z̈_i
-  // (maggiResidual: recursive inverse dynamics, no dense AD linear algebra). The dependent
-  // accelerations' derivatives then follow from the acceleration constraints.
+  // (maggiResidual: recursive inverse dynamics, no dense AD linear algebra). With
+  // `dependent_accelerations` the dependent accelerations' derivatives then follow from the
+  // acceleration constraints (the outputs' channels read them); without, only z̈_i's are set
+  // (all the sensitivity right-hand side and the Jacobian read: the controller and relaxation
+  // rates come from the force stage, before the accelerations).
   template <class A>
-  void implicitDynamics(Workspace<A>& w, double t, int cols) {
+  void implicitDynamics(Workspace<A>& w, double t, int cols, bool dependent_accelerations) {
     positionVelocityStages(w, t);
     Data<A>& a = w.a;
     biasAccelerations(a);
@@ -213,7 +216,8 @@ class SensitivityOde : public MultibodyOde {
     const MatX<double> dz = -d_.llt.solve(g);
     for (int j = 0; j < cols; ++j)
       for (Eigen::Index i = 0; i < ni; ++i) setDerivative(zdd_i(i), j, dz(i, j));
-    accelerationsFrom(a, zdd_i);
+    if (dependent_accelerations) accelerationsFrom(a, zdd_i);
+    else a.zdd_i = zdd_i;
   }
 
   // sdot[c0 + jj] = [s(ż part); dz̈_i; dẋ_c] from direction jj of `a`.

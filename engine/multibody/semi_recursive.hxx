@@ -366,8 +366,34 @@ void setDriven(Data<S>& d, double t) {
   }
 }
 
-// x = Φ_d⁻¹ b (or Φ_d⁻ᵀ b). With a double factorization of Φ_d's values (d.lu_value, traceless
-// AD), values and derivatives are solved in double: dx = A⁻¹ (db - dA x), dA from d.phi_z.
+// All directions of a forward AD scalar as one Eigen column: the fixed-width types' own
+// vector (a reference), a copy for ADOL-C's traceless type.
+template <class S>
+decltype(auto) tangentOf(const S& x) {
+  if constexpr (ForwardAD<S>::fixed_width) {
+    return (x.derivatives());
+  } else {
+    VecX<double> t(ForwardAD<S>::directions());
+    for (Eigen::Index j = 0; j < t.size(); ++j) t(j) = derivative(x, static_cast<int>(j));
+    return t;
+  }
+}
+
+// An AD scalar of value v and directions t (a column of ForwardAD<S>::directions()).
+template <class S, class T>
+S withTangent(double v, const T& t) {
+  if constexpr (ForwardAD<S>::fixed_width) {
+    return S(v, t);
+  } else {
+    S x = v;
+    for (Eigen::Index j = 0; j < t.size(); ++j) setDerivative(x, static_cast<int>(j), t(j));
+    return x;
+  }
+}
+
+// x = Φ_d⁻¹ b (or Φ_d⁻ᵀ b). With a double factorization of Φ_d's values (d.lu_value, forward
+// AD), values and derivatives are solved in double: dx = A⁻¹ (db - dA x), dA from d.phi_z, on
+// whole tangent columns, every direction in one solve with as many right-hand sides.
 template <class S>
 VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
   if constexpr (ForwardAD<S>::is) {
@@ -375,51 +401,26 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       const auto& rows = d.part.rows;
       const auto& dep = d.part.dep;
       const Eigen::Index nr = b.size();
+      const int nd = ForwardAD<S>::directions();
       VecX<double> bv(nr);
       for (Eigen::Index i = 0; i < nr; ++i) bv(i) = value(b(i));
       const VecX<double> xv = transposed ? VecX<double>(d.lu_value->solveTransposed(bv)) : VecX<double>(d.lu_value->solve(bv));
-      if constexpr (ForwardAD<S>::fixed_width) {
-        // The same arithmetic on whole tangent vectors (Eigen's fixed-size columns) instead of
-        // AD scalars and one accessor call per direction: r_i = db_i - Σ_k x_k dA_ik.
-        constexpr int W = ForwardAD<S>::directions();
-        using Tangent = Eigen::Matrix<double, W, 1>;
-        MatX<double> r(nr, W);
-        for (Eigen::Index i = 0; i < nr; ++i) {
-          Tangent acc = Tangent::Zero();
-          for (Eigen::Index k = 0; k < nr; ++k) {
-            const int row = rows[static_cast<size_t>(transposed ? k : i)];
-            const int col = dep[static_cast<size_t>(transposed ? i : k)];
-            if (usesEntry(d, row, col)) acc += d.phi_z(row, col).derivatives() * xv(k);
-          }
-          r.row(i) = (b(i).derivatives() - acc).transpose();
-        }
-        if (transposed) r = d.lu_value->solveTransposed(r);
-        else d.lu_value->solveInPlace(r);
-        VecX<S> x(nr);
-        for (Eigen::Index i = 0; i < nr; ++i) x(i) = S(xv(i), r.row(i).transpose());
-        return x;
-      }
-      // A x (or Aᵀ x) with x passive: its derivatives are dA x.
-      VecX<S> Ax(nr);
+      // r_i = db_i - Σ_k x_k dA_ik (x passive), structural zeros left out.
+      using Tangent = std::decay_t<decltype(tangentOf(b(0)))>;
+      MatX<double> r(nr, nd);
       for (Eigen::Index i = 0; i < nr; ++i) {
-        S s = S(0);
+        Tangent acc = Tangent::Zero(nd);
         for (Eigen::Index k = 0; k < nr; ++k) {
           const int row = rows[static_cast<size_t>(transposed ? k : i)];
           const int col = dep[static_cast<size_t>(transposed ? i : k)];
-          if (usesEntry(d, row, col)) s += d.phi_z(row, col) * xv(k);
+          if (usesEntry(d, row, col)) acc += tangentOf(d.phi_z(row, col)) * xv(k);
         }
-        Ax(i) = s;
+        r.row(i) = (tangentOf(b(i)) - acc).transpose();
       }
+      if (transposed) r = d.lu_value->solveTransposed(r);
+      else d.lu_value->solveInPlace(r);
       VecX<S> x(nr);
-      for (Eigen::Index i = 0; i < nr; ++i) x(i) = xv(i);
-      // Every direction in one solve with as many right-hand sides.
-      const int nd = ForwardAD<S>::directions();
-      MatX<double> r(nr, nd);
-      for (int j = 0; j < nd; ++j)
-        for (Eigen::Index i = 0; i < nr; ++i) r(i, j) = derivative(b(i), j) - derivative(Ax(i), j);
-      const MatX<double> dx = transposed ? MatX<double>(d.lu_value->solveTransposed(r)) : MatX<double>(d.lu_value->solve(r));
-      for (int j = 0; j < nd; ++j)
-        for (Eigen::Index i = 0; i < nr; ++i) setDerivative(x(i), j, dx(i, j));
+      for (Eigen::Index i = 0; i < nr; ++i) x(i) = withTangent<S>(xv(i), r.row(i).transpose());
       return x;
     }
   }

@@ -259,8 +259,15 @@ TEST(CsvNumbers, FastPathPrintsExactlyWhatToCharsPrints) {
                      -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
       check(y, digits);
   }
+  // Every six-digit half of the 12 digits (the fast path makes each half's three pairs by
+  // fixed-point multiplication): integers of 12 digits whose low half, then high half, runs over
+  // all its values.
+  for (long long w = 0; w < 1000000; ++w) {
+    check(static_cast<double>(100000000000LL + w), 12);
+    if (w >= 100000) check(static_cast<double>(w * 1000000LL + 654321), 12);
+  }
   EXPECT_EQ(differ, 0) << "of " << checked << "; first: " << first_bad;
-  EXPECT_GT(checked, 3000000);
+  EXPECT_GT(checked, 4900000);
 }
 
 }  // namespace

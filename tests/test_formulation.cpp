@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <numeric>
 #include <random>
 
@@ -391,6 +394,45 @@ TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
   lu.compute(singular);
   EXPECT_EQ(lu.blocks(), 1);
   EXPECT_LT(lu.rcond(), 1e-12);
+}
+
+// The row-major solves (forward AD tangents: one unknown's right-hand sides along a row) give
+// the column solves' results bit for bit, A⁻¹ and A⁻ᵀ, for column counts with and without a
+// vector tail, right-hand sides with exact zeros of both signs (the column solve skips a zero:
+// the sign of a zero result is part of the result) and a NaN.
+TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
+  auto bits = [](const MatX<double>& m) {
+    std::vector<std::uint64_t> v(static_cast<size_t>(m.size()));
+    std::memcpy(v.data(), m.data(), sizeof(double) * v.size());
+    return v;
+  };
+  std::mt19937 gen(2026);
+  std::uniform_int_distribution<int> pick(0, 5);
+  const std::vector<std::vector<int>> patterns = {{11, 10}, {1, 1, 3}, {2, 7}, {9}, {70, 3}};
+  for (size_t c = 0; c < patterns.size(); ++c) {
+    const MatX<double> a = permutedBlocks(patterns[c], 31u + static_cast<unsigned>(c));
+    const Eigen::Index n = a.rows();
+    BlockLU<double> lu;
+    lu.compute(a);
+    for (Eigen::Index cols : {1, 3, 4, 7, 20, 21}) {
+      MatX<double> B = MatX<double>::Random(n, cols);
+      for (Eigen::Index i = 0; i < n; ++i)
+        for (Eigen::Index j = 0; j < cols; ++j) {
+          const int k = pick(gen);
+          if (k == 0) B(i, j) = 0.0;
+          if (k == 1) B(i, j) = -0.0;
+        }
+      if (c == 1 && cols > 2) B(n - 1, 2) = std::numeric_limits<double>::quiet_NaN();
+      for (bool transposed : {false, true}) {
+        MatX<double> want = B;
+        if (transposed) want = lu.solveTransposed(B);
+        else lu.solveInPlace(want);
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> got = B;
+        lu.solveRowsInPlace(got.data(), cols, transposed);
+        EXPECT_EQ(bits(MatX<double>(got)), bits(want)) << "pattern " << c << ", " << cols << " columns, transposed " << transposed;
+      }
+    }
+  }
 }
 
 // The coach's dependent block splits into its front and rear, and the partition quality is the same

@@ -245,7 +245,9 @@ TEST_F(Gui, CancelStopsALongRunWithin200ms) {
 TEST_F(Gui, EventLoopKeepsRunningWhileTheCoachIntegrates) {
   ASSERT_TRUE(w->openProject(quickstart()));
   w->maneuverForm()->setCurrentManeuver(1);
-  ASSERT_TRUE(w->maneuverForm()->setField("/t_end", "30"));  // a few seconds of CPU
+  // Long enough to keep the worker busy for over half a second even on a quiet machine (30 s
+  // of this maneuver took 0.45 s by 2026-12-21): 120 s.
+  ASSERT_TRUE(w->maneuverForm()->setField("/t_end", "120"));
   std::vector<qint64> ticks;
   QElapsedTimer clock;
   clock.start();

@@ -254,7 +254,13 @@ double cancelLatency(const std::function<void(RunControl*)>& run, double after) 
 }
 
 TEST(Runs, CancelStopsAPlainRunWithinAFifthOfASecond) {
-  const Project p = shortSteer(120.0).project();
+  // Long enough that the last cancel comes well before the end: the plain run passed 150 times
+  // real time (a 120 s maneuver ended within 0.8 s), so 600 s, sampled every 0.05 s.
+  ProjectDocument d = shortSteer(600.0);
+  Json m = d.maneuver(0);
+  m["dt_out"] = 0.05;
+  d.setManeuver(0, m);
+  const Project p = d.project();
   for (double after : {0.0, 0.05, 0.3, 0.8}) {
     const double lat = cancelLatency([&](RunControl* c) { runManeuver(p, 0, c); }, after);
     EXPECT_LT(lat, 0.2) << "cancel at " << after << " s took " << lat << " s";

@@ -111,11 +111,16 @@ char* fastNumber(char* out, double v, int digits) {
   {
     std::uint64_t x = n * static_cast<std::uint64_t>(kPow10[12 - digits]);  // 12 digits, left-aligned
     const std::uint32_t hi = static_cast<std::uint32_t>(x / 1000000), lo = static_cast<std::uint32_t>(x % 1000000);
+    // Six digits w < 10^6 as three pairs by fixed-point multiplication: w · 429497 (⌈2^32 / 10^4⌉)
+    // holds w / 10^4 above bit 32 and the fraction below, whose products by 100 give the next
+    // pairs (exact for every w < 10^6: tests/test_atomic_output.cpp checks all of them).
     auto six = [&](std::uint32_t w, char* out) {
-      const std::uint32_t p0 = w / 10000, r = w % 10000, p1 = r / 100, p2 = r % 100;
-      std::memcpy(out, kPairs + 2 * p0, 2);
-      std::memcpy(out + 2, kPairs + 2 * p1, 2);
-      std::memcpy(out + 4, kPairs + 2 * p2, 2);
+      std::uint64_t f = std::uint64_t{w} * 429497u;
+      std::memcpy(out, kPairs + 2 * (f >> 32), 2);
+      f = std::uint64_t{static_cast<std::uint32_t>(f)} * 100u;
+      std::memcpy(out + 2, kPairs + 2 * (f >> 32), 2);
+      f = std::uint64_t{static_cast<std::uint32_t>(f)} * 100u;
+      std::memcpy(out + 4, kPairs + 2 * (f >> 32), 2);
     };
     six(hi, dg);
     six(lo, dg + 6);

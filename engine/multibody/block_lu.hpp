@@ -25,6 +25,9 @@
 #include <vector>
 
 #include <Eigen/LU>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 #include "engine/core/scalar.hpp"
 
@@ -155,6 +158,35 @@ class BlockLU {
     }
   }
 
+  // X ← A⁻¹ X (rows_transposed: A⁻ᵀ X) for the n × cols row-major X: right-hand side c's
+  // entries in column c, each unknown's (equation's) values along one contiguous row, the layout
+  // of forward AD tangents. The substitutions run along whole rows, vectorised across the
+  // right-hand sides; every column gets exactly solveInPlace's (solveTransposed's) operations in
+  // their order, so the results are the same bit for bit (tests/test_formulation.cpp).
+  void solveRowsInPlace(double* x, Eigen::Index cols, bool transposed = false) const {
+    static_assert(kDouble, "BlockLU::solveRowsInPlace: double factors only");
+    scratch_.resize(static_cast<size_t>(n_ * cols));
+    // A⁻¹: block bl's equations are its rows, its unknowns its columns; A⁻ᵀ the other way.
+    double* y = scratch_.data();
+    for (const Block& bl : blocks_) {
+      const std::vector<Eigen::Index>& in = transposed ? bl.cols : bl.rows;
+      const Eigen::Index m = static_cast<Eigen::Index>(in.size());
+      for (Eigen::Index i = 0; i < m; ++i)
+        std::copy_n(x + in[static_cast<size_t>(i)] * cols, cols, y + i * cols);
+      if (transposed) solveRowsTransposedBlock(bl, y, m, cols);
+      else solveRowsBlock(bl, y, m, cols);
+      y += m * cols;
+    }
+    y = scratch_.data();
+    for (const Block& bl : blocks_) {
+      const std::vector<Eigen::Index>& out = transposed ? bl.rows : bl.cols;
+      const Eigen::Index m = static_cast<Eigen::Index>(out.size());
+      for (Eigen::Index i = 0; i < m; ++i)
+        std::copy_n(y + i * cols, cols, x + out[static_cast<size_t>(i)] * cols);
+      y += m * cols;
+    }
+  }
+
   // Reciprocal condition estimate in the 1-norm: of the whole matrix (for a block diagonal one,
   // ‖A‖₁ = max ‖A_b‖₁ and ‖A⁻¹‖₁ = max ‖A_b⁻¹‖₁, each block's from its own estimate: Eigen's
   // estimator, the one its PartialPivLU::rcond uses, on our factors).
@@ -272,6 +304,75 @@ class BlockLU {
         const double akj = cj[k];
         for (Eigen::Index i = k + 1; i < m; ++i) cj[i] -= ck[i] * akj;
       }
+    }
+  }
+
+  // Row kernels of the row-major solves, each entry as the column solves compute it:
+  // y_i -= l y_j where y_j ≠ 0 (the column solve skips a zero y_j: a zero's sign is kept),
+  // s -= l y, and y /= u.
+  static void subScaledNonzero(double* yi, const double* yj, double l, Eigen::Index n) {
+    Eigen::Index c = 0;
+#if defined(__AVX__)
+    const __m256d lv = _mm256_set1_pd(l), zero = _mm256_setzero_pd();
+    for (; c + 4 <= n; c += 4) {
+      const __m256d a = _mm256_loadu_pd(yi + c), b = _mm256_loadu_pd(yj + c);
+      const __m256d keep = _mm256_cmp_pd(b, zero, _CMP_EQ_OQ);
+      _mm256_storeu_pd(yi + c, _mm256_blendv_pd(_mm256_sub_pd(a, _mm256_mul_pd(lv, b)), a, keep));
+    }
+#endif
+    for (; c < n; ++c)
+      if (yj[c] != 0.0) yi[c] -= l * yj[c];
+  }
+  static void subScaled(double* s, const double* y, double l, Eigen::Index n) {
+    Eigen::Index c = 0;
+#if defined(__AVX__)
+    const __m256d lv = _mm256_set1_pd(l);
+    for (; c + 4 <= n; c += 4)
+      _mm256_storeu_pd(s + c, _mm256_sub_pd(_mm256_loadu_pd(s + c), _mm256_mul_pd(lv, _mm256_loadu_pd(y + c))));
+#endif
+    for (; c < n; ++c) s[c] -= l * y[c];
+  }
+  static void divideBy(double* y, double u, Eigen::Index n) {
+    Eigen::Index c = 0;
+#if defined(__AVX__)
+    const __m256d uv = _mm256_set1_pd(u);
+    for (; c + 4 <= n; c += 4) _mm256_storeu_pd(y + c, _mm256_div_pd(_mm256_loadu_pd(y + c), uv));
+#endif
+    for (; c < n; ++c) y[c] /= u;
+  }
+
+  // solveInPlace and solveTransposedInPlace on the m × cols row-major y: the same operations
+  // per column (l y_j is l * y_j in both: the product commutes exactly).
+  static void solveRowsBlock(const Block& b, double* y, Eigen::Index m, Eigen::Index cols) {
+    const double* a = b.lu.data();
+    for (Eigen::Index k = 0; k < m; ++k) {
+      const Eigen::Index p = b.swaps[static_cast<size_t>(k)];
+      if (p != k) std::swap_ranges(y + k * cols, y + (k + 1) * cols, y + p * cols);
+    }
+    for (Eigen::Index j = 0; j < m; ++j) {  // L (unit lower)
+      const double* col = a + j * m;
+      for (Eigen::Index i = j + 1; i < m; ++i) subScaledNonzero(y + i * cols, y + j * cols, col[i], cols);
+    }
+    for (Eigen::Index j = m; j-- > 0;) {  // U
+      const double* col = a + j * m;
+      divideBy(y + j * cols, col[j], cols);
+      for (Eigen::Index i = 0; i < j; ++i) subScaledNonzero(y + i * cols, y + j * cols, col[i], cols);
+    }
+  }
+  static void solveRowsTransposedBlock(const Block& b, double* y, Eigen::Index m, Eigen::Index cols) {
+    const double* a = b.lu.data();
+    for (Eigen::Index j = 0; j < m; ++j) {  // Uᵀ w = y
+      const double* col = a + j * m;
+      for (Eigen::Index i = 0; i < j; ++i) subScaled(y + j * cols, y + i * cols, col[i], cols);
+      divideBy(y + j * cols, col[j], cols);
+    }
+    for (Eigen::Index j = m; j-- > 0;) {  // Lᵀ v = w
+      const double* col = a + j * m;
+      for (Eigen::Index i = j + 1; i < m; ++i) subScaled(y + j * cols, y + i * cols, col[i], cols);
+    }
+    for (Eigen::Index k = m; k-- > 0;) {
+      const Eigen::Index p = b.swaps[static_cast<size_t>(k)];
+      if (p != k) std::swap_ranges(y + k * cols, y + (k + 1) * cols, y + p * cols);
     }
   }
 

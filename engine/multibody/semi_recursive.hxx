@@ -405,9 +405,10 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       VecX<double> bv(nr);
       for (Eigen::Index i = 0; i < nr; ++i) bv(i) = value(b(i));
       const VecX<double> xv = transposed ? VecX<double>(d.lu_value->solveTransposed(bv)) : VecX<double>(d.lu_value->solve(bv));
-      // r_i = db_i - Σ_k x_k dA_ik (x passive), structural zeros left out.
+      // r_i = db_i - Σ_k x_k dA_ik (x passive), structural zeros left out; r row-major, row i
+      // direction by direction as a tangent is, for the solve along whole rows.
       using Tangent = std::decay_t<decltype(tangentOf(b(0)))>;
-      MatX<double> r(nr, nd);
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r(nr, nd);
       for (Eigen::Index i = 0; i < nr; ++i) {
         Tangent acc = Tangent::Zero(nd);
         for (Eigen::Index k = 0; k < nr; ++k) {
@@ -417,8 +418,7 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
         }
         r.row(i) = (tangentOf(b(i)) - acc).transpose();
       }
-      if (transposed) r = d.lu_value->solveTransposed(r);
-      else d.lu_value->solveInPlace(r);
+      d.lu_value->solveRowsInPlace(r.data(), nd, transposed);
       VecX<S> x(nr);
       for (Eigen::Index i = 0; i < nr; ++i) x(i) = withTangent<S>(xv(i), r.row(i).transpose());
       return x;
@@ -529,8 +529,9 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
         for (Eigen::Index i = 0; i < nr; ++i) Jk(i, c) = J(rows[static_cast<size_t>(i)], k);
         for (int j = 0; j < nd; ++j) dzk(c, j) = derivative(d.z(k), j);
       }
-      MatX<double> dz = Jk * dzk;
-      d.lu_value->solveInPlace(dz);
+      const MatX<double> dzc = Jk * dzk;
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dz = dzc;
+      d.lu_value->solveRowsInPlace(dz.data(), nd);
       for (int j = 0; j < nd; ++j)
         for (Eigen::Index i = 0; i < nr; ++i) setDerivative(d.z(dep[static_cast<size_t>(i)]), j, -dz(i, j));
       positionKinematics(d);

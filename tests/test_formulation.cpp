@@ -9,6 +9,7 @@
 #include <random>
 
 #include "engine/core/adolc_eigen.hpp"
+#include "engine/core/row_kernels.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/multibody/partition.hpp"
 #include "test_support.hpp"
@@ -431,6 +432,37 @@ TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
         lu.solveRowsInPlace(got.data(), cols, transposed);
         EXPECT_EQ(bits(MatX<double>(got)), bits(want)) << "pattern " << c << ", " << cols << " columns, transposed " << transposed;
       }
+    }
+  }
+}
+
+// The substitution kernels against Eigen's own solves with the same factors: the integrator's
+// Newton solve (partial-pivoting LU, one right-hand side, exact zeros in it) and the Cholesky
+// solve of many right-hand sides stored row by row, to rounding (relative to the condition).
+TEST(RowKernels, SolvesEqualEigensToRounding) {
+  std::mt19937 gen(7);
+  std::uniform_int_distribution<int> pick(0, 3);
+  for (Eigen::Index n : {1, 2, 5, 15, 31, 40}) {
+    const MatX<double> a = MatX<double>::Random(n, n) + 3.0 * MatX<double>::Identity(n, n);
+    const Eigen::PartialPivLU<MatX<double>> lu(a);
+    const double cond = (a.cwiseAbs().colwise().sum().maxCoeff()) * lu.inverse().cwiseAbs().colwise().sum().maxCoeff();
+    VecX<double> b = VecX<double>::Random(n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (pick(gen) == 0) b(i) = 0.0;
+    const VecX<double> want = lu.solve(b);
+    VecX<double> x = b, work(n);
+    rowops::luSolveInPlace(lu, x.data(), work.data());
+    EXPECT_LE((x - want).cwiseAbs().maxCoeff(), 1e-14 * cond * want.cwiseAbs().maxCoeff()) << n;
+    EXPECT_LE((a * x - b).cwiseAbs().maxCoeff(), 1e-13 * a.cwiseAbs().maxCoeff() * x.cwiseAbs().maxCoeff()) << n;
+    const MatX<double> spd = a * a.transpose() + MatX<double>::Identity(n, n);
+    const Eigen::LLT<MatX<double>> llt(spd);
+    for (Eigen::Index cols : {1, 3, 4, 20, 21}) {
+      const MatX<double> B = MatX<double>::Random(n, cols);
+      const MatX<double> W = llt.solve(B);
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> X = B;
+      rowops::lltSolveRowsInPlace(llt.matrixLLT(), X.data(), cols);
+      const double c2 = spd.norm() * llt.solve(MatX<double>::Identity(n, n)).norm();
+      EXPECT_LE((MatX<double>(X) - W).cwiseAbs().maxCoeff(), 1e-14 * c2 * W.cwiseAbs().maxCoeff()) << n << " " << cols;
     }
   }
 }

@@ -15,6 +15,7 @@
 #include <Eigen/LU>
 
 #include "engine/core/errors.hpp"
+#include "engine/core/row_kernels.hpp"
 
 namespace camber {
 
@@ -195,7 +196,7 @@ void install(SUNMatrix A) {
 // (SUNLS_LUFACT_FAIL, recoverable: CVODES retries with a smaller step).
 struct EigenDenseSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::VectorXd x;
+  Eigen::VectorXd work;
   sunindextype last_flag = 0;
 
   static EigenDenseSolver& of(SUNLinearSolver S) { return *static_cast<EigenDenseSolver*>(S->content); }
@@ -218,8 +219,14 @@ struct EigenDenseSolver {
   static int solve(SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
     EigenDenseSolver& self = of(S);
     const Eigen::Index n = self.lu.rows();
-    self.x.noalias() = self.lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
-    Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) = self.x;  // (x may be b)
+    // Substitution with Eigen's factors (rowops::luSolveInPlace): the staggered corrector solves
+    // once per sensitivity in every iteration, and Eigen's blocked solve of one vector was 3.4 k
+    // instructions for the coach's 31 states.
+    double* xp = N_VGetArrayPointer(x);
+    const double* bp = N_VGetArrayPointer(b);
+    if (xp != bp) std::copy_n(bp, n, xp);  // (x may be b)
+    self.work.resize(n);
+    rowops::luSolveInPlace(self.lu, xp, self.work.data());
     self.last_flag = 0;
     return SUNLS_SUCCESS;
   }

@@ -25,10 +25,8 @@
 #include <vector>
 
 #include <Eigen/LU>
-#if defined(__AVX__)
-#include <immintrin.h>
-#endif
 
+#include "engine/core/row_kernels.hpp"
 #include "engine/core/scalar.hpp"
 
 namespace camber {
@@ -307,42 +305,9 @@ class BlockLU {
     }
   }
 
-  // Row kernels of the row-major solves, each entry as the column solves compute it:
-  // y_i -= l y_j where y_j ≠ 0 (the column solve skips a zero y_j: a zero's sign is kept),
-  // s -= l y, and y /= u.
-  static void subScaledNonzero(double* yi, const double* yj, double l, Eigen::Index n) {
-    Eigen::Index c = 0;
-#if defined(__AVX__)
-    const __m256d lv = _mm256_set1_pd(l), zero = _mm256_setzero_pd();
-    for (; c + 4 <= n; c += 4) {
-      const __m256d a = _mm256_loadu_pd(yi + c), b = _mm256_loadu_pd(yj + c);
-      const __m256d keep = _mm256_cmp_pd(b, zero, _CMP_EQ_OQ);
-      _mm256_storeu_pd(yi + c, _mm256_blendv_pd(_mm256_sub_pd(a, _mm256_mul_pd(lv, b)), a, keep));
-    }
-#endif
-    for (; c < n; ++c)
-      if (yj[c] != 0.0) yi[c] -= l * yj[c];
-  }
-  static void subScaled(double* s, const double* y, double l, Eigen::Index n) {
-    Eigen::Index c = 0;
-#if defined(__AVX__)
-    const __m256d lv = _mm256_set1_pd(l);
-    for (; c + 4 <= n; c += 4)
-      _mm256_storeu_pd(s + c, _mm256_sub_pd(_mm256_loadu_pd(s + c), _mm256_mul_pd(lv, _mm256_loadu_pd(y + c))));
-#endif
-    for (; c < n; ++c) s[c] -= l * y[c];
-  }
-  static void divideBy(double* y, double u, Eigen::Index n) {
-    Eigen::Index c = 0;
-#if defined(__AVX__)
-    const __m256d uv = _mm256_set1_pd(u);
-    for (; c + 4 <= n; c += 4) _mm256_storeu_pd(y + c, _mm256_div_pd(_mm256_loadu_pd(y + c), uv));
-#endif
-    for (; c < n; ++c) y[c] /= u;
-  }
-
   // solveInPlace and solveTransposedInPlace on the m × cols row-major y: the same operations
-  // per column (l y_j is l * y_j in both: the product commutes exactly).
+  // per column (l y_j is l * y_j in both: the product commutes exactly; the column solve's skip
+  // of a zero y_j is subScaledNonzero's).
   static void solveRowsBlock(const Block& b, double* y, Eigen::Index m, Eigen::Index cols) {
     const double* a = b.lu.data();
     for (Eigen::Index k = 0; k < m; ++k) {
@@ -351,24 +316,24 @@ class BlockLU {
     }
     for (Eigen::Index j = 0; j < m; ++j) {  // L (unit lower)
       const double* col = a + j * m;
-      for (Eigen::Index i = j + 1; i < m; ++i) subScaledNonzero(y + i * cols, y + j * cols, col[i], cols);
+      for (Eigen::Index i = j + 1; i < m; ++i) rowops::subScaledNonzero(y + i * cols, y + j * cols, col[i], cols);
     }
     for (Eigen::Index j = m; j-- > 0;) {  // U
       const double* col = a + j * m;
-      divideBy(y + j * cols, col[j], cols);
-      for (Eigen::Index i = 0; i < j; ++i) subScaledNonzero(y + i * cols, y + j * cols, col[i], cols);
+      rowops::divideBy(y + j * cols, col[j], cols);
+      for (Eigen::Index i = 0; i < j; ++i) rowops::subScaledNonzero(y + i * cols, y + j * cols, col[i], cols);
     }
   }
   static void solveRowsTransposedBlock(const Block& b, double* y, Eigen::Index m, Eigen::Index cols) {
     const double* a = b.lu.data();
     for (Eigen::Index j = 0; j < m; ++j) {  // Uᵀ w = y
       const double* col = a + j * m;
-      for (Eigen::Index i = 0; i < j; ++i) subScaled(y + j * cols, y + i * cols, col[i], cols);
-      divideBy(y + j * cols, col[j], cols);
+      for (Eigen::Index i = 0; i < j; ++i) rowops::subScaled(y + j * cols, y + i * cols, col[i], cols);
+      rowops::divideBy(y + j * cols, col[j], cols);
     }
     for (Eigen::Index j = m; j-- > 0;) {  // Lᵀ v = w
       const double* col = a + j * m;
-      for (Eigen::Index i = j + 1; i < m; ++i) subScaled(y + j * cols, y + i * cols, col[i], cols);
+      for (Eigen::Index i = j + 1; i < m; ++i) rowops::subScaled(y + j * cols, y + i * cols, col[i], cols);
     }
     for (Eigen::Index k = m; k-- > 0;) {
       const Eigen::Index p = b.swaps[static_cast<size_t>(k)];

@@ -13,6 +13,7 @@
 #include <Eigen/LU>
 #include "engine/core/errors.hpp"
 #include "engine/core/quiet_stderr.hpp"
+#include "engine/core/row_kernels.hpp"
 #include "engine/forces/force_elements.hpp"
 #include "engine/integration/equilibrium.hpp"
 #include "engine/integration/vehicle_channels.hpp"
@@ -210,10 +211,13 @@ class SensitivityOde : public MultibodyOde {
     for (Eigen::Index i = 0; i < ni; ++i) zdd_i(i) = d_.zdd_i(i);
     accelerationsFrom(a, zdd_i);
     const VecX<A> G = maggiResidual(a);
-    MatX<double> g(ni, cols);
-    for (int j = 0; j < cols; ++j)
-      for (Eigen::Index i = 0; i < ni; ++i) g(i, j) = derivative(G(i), j);
-    const MatX<double> dz = -d_.llt.solve(g);
+    // dz̈_i = M̂⁻¹ (-dG): row i of dz holds z̈_i's directions, substituted along whole rows with
+    // the double Cholesky factor (rowops; Eigen's blocked solve of 20 right-hand sides was 8 times
+    // the instructions).
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dz(ni, cols);
+    for (Eigen::Index i = 0; i < ni; ++i)
+      for (int j = 0; j < cols; ++j) dz(i, j) = -derivative(G(i), j);
+    rowops::lltSolveRowsInPlace(d_.llt.matrixLLT(), dz.data(), cols);
     for (int j = 0; j < cols; ++j)
       for (Eigen::Index i = 0; i < ni; ++i) setDerivative(zdd_i(i), j, dz(i, j));
     if (dependent_accelerations) accelerationsFrom(a, zdd_i);

@@ -1,0 +1,89 @@
+#pragma once
+// Kernels of the small dense solves on contiguous rows (many right-hand sides stored row by row:
+// forward-AD tangents, one unknown's directions along a row) and columns (one right-hand side,
+// column-oriented substitution). Each entry is computed as the plain scalar loop computes it,
+// mul then sub with no contraction, so a vectorised kernel and its scalar tail agree bit for bit;
+// AVX where the build targets it (CAMBER_X86_64_V3), the scalar loop elsewhere.
+#include <algorithm>
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
+namespace camber::rowops {
+
+// s[c] -= l * y[c], c < n.
+inline void subScaled(double* s, const double* y, double l, Eigen::Index n) {
+  Eigen::Index c = 0;
+#if defined(__AVX__)
+  const __m256d lv = _mm256_set1_pd(l);
+  for (; c + 4 <= n; c += 4)
+    _mm256_storeu_pd(s + c, _mm256_sub_pd(_mm256_loadu_pd(s + c), _mm256_mul_pd(lv, _mm256_loadu_pd(y + c))));
+#endif
+  for (; c < n; ++c) s[c] -= l * y[c];
+}
+
+// yi[c] -= l * yj[c] where yj[c] ≠ 0 (a substitution that skips a zero: a zero's sign is kept).
+inline void subScaledNonzero(double* yi, const double* yj, double l, Eigen::Index n) {
+  Eigen::Index c = 0;
+#if defined(__AVX__)
+  const __m256d lv = _mm256_set1_pd(l), zero = _mm256_setzero_pd();
+  for (; c + 4 <= n; c += 4) {
+    const __m256d a = _mm256_loadu_pd(yi + c), b = _mm256_loadu_pd(yj + c);
+    const __m256d keep = _mm256_cmp_pd(b, zero, _CMP_EQ_OQ);
+    _mm256_storeu_pd(yi + c, _mm256_blendv_pd(_mm256_sub_pd(a, _mm256_mul_pd(lv, b)), a, keep));
+  }
+#endif
+  for (; c < n; ++c)
+    if (yj[c] != 0.0) yi[c] -= l * yj[c];
+}
+
+// y[c] /= u, c < n.
+inline void divideBy(double* y, double u, Eigen::Index n) {
+  Eigen::Index c = 0;
+#if defined(__AVX__)
+  const __m256d uv = _mm256_set1_pd(u);
+  for (; c + 4 <= n; c += 4) _mm256_storeu_pd(y + c, _mm256_div_pd(_mm256_loadu_pd(y + c), uv));
+#endif
+  for (; c < n; ++c) y[c] /= u;
+}
+
+// x ← A⁻¹ x with Eigen's partial-pivoting factors of A (P A = L U): the row exchanges, then
+// column-oriented substitution along the factors' contiguous columns. For the integrator's
+// Newton matrices (tens of unknowns, one right-hand side per state or sensitivity) a third of
+// the instructions of Eigen's blocked triangular solves, equal to them to rounding (a test).
+// `work`: n doubles of scratch.
+inline void luSolveInPlace(const Eigen::PartialPivLU<Eigen::MatrixXd>& lu, double* x, double* work) {
+  const Eigen::Index n = lu.rows();
+  const Eigen::MatrixXd& a = lu.matrixLU();
+  const auto& perm = lu.permutationP().indices();
+  for (Eigen::Index i = 0; i < n; ++i) work[perm(i)] = x[i];  // P x
+  for (Eigen::Index j = 0; j < n; ++j) {  // L (unit lower)
+    const double yj = work[j];
+    if (yj != 0.0) subScaled(work + j + 1, a.col(j).data() + j + 1, yj, n - j - 1);
+  }
+  for (Eigen::Index j = n; j-- > 0;) {  // U
+    const double yj = work[j] /= a(j, j);
+    if (yj != 0.0) subScaled(work, a.col(j).data(), yj, j);
+  }
+  std::copy_n(work, n, x);
+}
+
+// X ← M⁻¹ X for the symmetric positive definite M = L Lᵀ (Eigen's LLT factor L, lower) and the
+// n × cols row-major X, substituting along whole rows.
+inline void lltSolveRowsInPlace(const Eigen::MatrixXd& L, double* x, Eigen::Index cols) {
+  const Eigen::Index n = L.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {  // L y = x
+    for (Eigen::Index k = 0; k < i; ++k) subScaled(x + i * cols, x + k * cols, L(i, k), cols);
+    divideBy(x + i * cols, L(i, i), cols);
+  }
+  for (Eigen::Index i = n; i-- > 0;) {  // Lᵀ x = y
+    for (Eigen::Index k = i + 1; k < n; ++k) subScaled(x + i * cols, x + k * cols, L(k, i), cols);
+    divideBy(x + i * cols, L(i, i), cols);
+  }
+}
+
+}  // namespace camber::rowops

@@ -428,7 +428,7 @@ TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
         MatX<double> want = B;
         if (transposed) want = lu.solveTransposed(B);
         else lu.solveInPlace(want);
-        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> got = B;
+        rowops::RowMatrix got = B;
         lu.solveRowsInPlace(got.data(), cols, transposed);
         EXPECT_EQ(bits(MatX<double>(got)), bits(want)) << "pattern " << c << ", " << cols << " columns, transposed " << transposed;
       }
@@ -459,7 +459,7 @@ TEST(RowKernels, SolvesEqualEigensToRounding) {
     for (Eigen::Index cols : {1, 3, 4, 20, 21}) {
       const MatX<double> B = MatX<double>::Random(n, cols);
       const MatX<double> W = llt.solve(B);
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> X = B;
+      rowops::RowMatrix X = B;
       rowops::lltSolveRowsInPlace(llt.matrixLLT(), X.data(), cols);
       const double c2 = spd.norm() * llt.solve(MatX<double>::Identity(n, n)).norm();
       EXPECT_LE((MatX<double>(X) - W).cwiseAbs().maxCoeff(), 1e-14 * c2 * W.cwiseAbs().maxCoeff()) << n << " " << cols;

@@ -15,6 +15,10 @@
 
 namespace camber::rowops {
 
+// Many right-hand sides stored row by row: row i holds unknown i's values for every right-hand
+// side (a forward-AD scalar's directions), the layout every row solve here takes.
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
 // s[c] -= l * y[c], c < n.
 inline void subScaled(double* s, const double* y, double l, Eigen::Index n) {
   Eigen::Index c = 0;

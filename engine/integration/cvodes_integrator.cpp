@@ -188,15 +188,16 @@ void install(SUNMatrix A) {
 }
 }  // namespace kernels
 
-// CVODES's Newton matrix I - γ ∂f/∂y factored and solved by Eigen's partial-pivoting LU, a
-// SUNDIALS direct linear solver of our own. SUNDIALS' dense solver is unvectorised scalar C: its
-// solves (one per Newton iteration, and with forward sensitivities one per parameter in each
-// corrector iteration) took 8 % of a 19-parameter sensitivity run. Same algorithm (row pivoting
-// on the largest magnitude), vectorised; a zero pivot is reported as SUNDIALS' dense solver does
-// (SUNLS_LUFACT_FAIL, recoverable: CVODES retries with a smaller step).
+// CVODES's Newton matrix I - γ ∂f/∂y factored by Eigen's partial-pivoting LU and solved by
+// substitution with its factors (rowops::luSolveInPlace), a SUNDIALS direct linear solver of our
+// own. SUNDIALS' dense solver is unvectorised scalar C: its solves (one per Newton iteration, and
+// with forward sensitivities one per parameter in each corrector iteration) took 8 % of a
+// 19-parameter sensitivity run. Same algorithm (row pivoting on the largest magnitude),
+// vectorised; a zero pivot is reported as SUNDIALS' dense solver does (SUNLS_LUFACT_FAIL,
+// recoverable: CVODES retries with a smaller step).
 struct EigenDenseSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu;
-  Eigen::VectorXd work;
+  Eigen::VectorXd work;  // the solves' scratch, sized with the factors
   sunindextype last_flag = 0;
 
   static EigenDenseSolver& of(SUNLinearSolver S) { return *static_cast<EigenDenseSolver*>(S->content); }
@@ -207,6 +208,7 @@ struct EigenDenseSolver {
     EigenDenseSolver& self = of(S);
     const Eigen::Index n = SUNDenseMatrix_Rows(A);
     self.lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(A), n, n));
+    self.work.resize(n);
     self.last_flag = 0;
     const auto diag = self.lu.matrixLU().diagonal();
     for (Eigen::Index i = 0; i < n; ++i)
@@ -225,7 +227,6 @@ struct EigenDenseSolver {
     double* xp = N_VGetArrayPointer(x);
     const double* bp = N_VGetArrayPointer(b);
     if (xp != bp) std::copy_n(bp, n, xp);  // (x may be b)
-    self.work.resize(n);
     rowops::luSolveInPlace(self.lu, xp, self.work.data());
     self.last_flag = 0;
     return SUNLS_SUCCESS;

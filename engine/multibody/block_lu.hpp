@@ -156,7 +156,7 @@ class BlockLU {
     }
   }
 
-  // X ← A⁻¹ X (rows_transposed: A⁻ᵀ X) for the n × cols row-major X: right-hand side c's
+  // X ← A⁻¹ X (transposed: A⁻ᵀ X) for the n × cols row-major X: right-hand side c's
   // entries in column c, each unknown's (equation's) values along one contiguous row, the layout
   // of forward AD tangents. The substitutions run along whole rows, vectorised across the
   // right-hand sides; every column gets exactly solveInPlace's (solveTransposed's) operations in

@@ -408,7 +408,7 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       // r_i = db_i - Σ_k x_k dA_ik (x passive), structural zeros left out; r row-major, row i
       // direction by direction as a tangent is, for the solve along whole rows.
       using Tangent = std::decay_t<decltype(tangentOf(b(0)))>;
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r(nr, nd);
+      rowops::RowMatrix r(nr, nd);
       for (Eigen::Index i = 0; i < nr; ++i) {
         Tangent acc = Tangent::Zero(nd);
         for (Eigen::Index k = 0; k < nr; ++k) {
@@ -529,8 +529,10 @@ void solvePosition(Data<S>& d, double t, const SolverOptions& o) {
         for (Eigen::Index i = 0; i < nr; ++i) Jk(i, c) = J(rows[static_cast<size_t>(i)], k);
         for (int j = 0; j < nd; ++j) dzk(c, j) = derivative(d.z(k), j);
       }
+      // (The product into a column-major matrix, as before: Eigen's product kernel, and so its
+      // rounding, depend on the destination's layout.)
       const MatX<double> dzc = Jk * dzk;
-      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dz = dzc;
+      rowops::RowMatrix dz = dzc;
       d.lu_value->solveRowsInPlace(dz.data(), nd);
       for (int j = 0; j < nd; ++j)
         for (Eigen::Index i = 0; i < nr; ++i) setDerivative(d.z(dep[static_cast<size_t>(i)]), j, -dz(i, j));

@@ -214,7 +214,7 @@ class SensitivityOde : public MultibodyOde {
     // dz̈_i = M̂⁻¹ (-dG): row i of dz holds z̈_i's directions, substituted along whole rows with
     // the double Cholesky factor (rowops; Eigen's blocked solve of 20 right-hand sides was 8 times
     // the instructions).
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dz(ni, cols);
+    rowops::RowMatrix dz(ni, cols);
     for (Eigen::Index i = 0; i < ni; ++i)
       for (int j = 0; j < cols; ++j) dz(i, j) = -derivative(G(i), j);
     rowops::lltSolveRowsInPlace(d_.llt.matrixLLT(), dz.data(), cols);

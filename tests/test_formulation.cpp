@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <string>
 
 #include "engine/core/adolc_eigen.hpp"
 #include "engine/core/row_kernels.hpp"
@@ -397,10 +398,11 @@ TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
   EXPECT_LT(lu.rcond(), 1e-12);
 }
 
-// The row-major solves (forward AD tangents: one unknown's right-hand sides along a row) give
-// the column solves' results bit for bit, A⁻¹ and A⁻ᵀ, for column counts with and without a
-// vector tail, right-hand sides with exact zeros of both signs (the column solve skips a zero:
-// the sign of a zero result is part of the result) and a NaN.
+// The row-major solves (several right-hand sides, one unknown's values along a row: forward AD
+// tangents, the dynamics stage's R_d) give the vector solve's results column by column bit for
+// bit, A⁻¹ and A⁻ᵀ, for column counts with and without a vector tail, right-hand sides with exact
+// zeros of both signs (the vector solve skips a zero: the sign of a zero result is part of the
+// result) and a NaN; so do a column-major matrix's solves and the block solve of the dynamics.
 TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
   auto bits = [](const MatX<double>& m) {
     std::vector<std::uint64_t> v(static_cast<size_t>(m.size()));
@@ -425,13 +427,34 @@ TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
         }
       if (c == 1 && cols > 2) B(n - 1, 2) = std::numeric_limits<double>::quiet_NaN();
       for (bool transposed : {false, true}) {
-        MatX<double> want = B;
-        if (transposed) want = lu.solveTransposed(B);
-        else lu.solveInPlace(want);
+        MatX<double> want(n, cols);
+        for (Eigen::Index j = 0; j < cols; ++j) {
+          VecX<double> v = B.col(j);
+          if (transposed) v = lu.solveTransposed(v);
+          else lu.solveInPlace(v);
+          want.col(j) = v;
+        }
         rowops::RowMatrix got = B;
         lu.solveRowsInPlace(got.data(), cols, transposed);
-        EXPECT_EQ(bits(MatX<double>(got)), bits(want)) << "pattern " << c << ", " << cols << " columns, transposed " << transposed;
+        const std::string what = "pattern " + std::to_string(c) + ", " + std::to_string(cols) + " columns, transposed " + std::to_string(transposed);
+        EXPECT_EQ(bits(MatX<double>(got)), bits(want)) << what;
+        MatX<double> colmajor = B;  // the public solves of a column-major matrix
+        if (transposed) colmajor = lu.solveTransposed(B);
+        else lu.solveInPlace(colmajor);
+        EXPECT_EQ(bits(colmajor), bits(want)) << what;
       }
+      // Block by block, as the dynamics stage solves R_d: block k's equations gathered into a
+      // row-major matrix, its unknowns scattered back.
+      MatX<double> blockwise(n, cols);
+      for (int k = 0; k < lu.blocks(); ++k) {
+        const auto& br = lu.blockRows(k);
+        const auto& bc = lu.blockCols(k);
+        rowops::RowMatrix x(static_cast<Eigen::Index>(br.size()), cols);
+        for (size_t i = 0; i < br.size(); ++i) x.row(static_cast<Eigen::Index>(i)) = B.row(br[i]);
+        lu.solveBlockInPlace(k, x);
+        for (size_t i = 0; i < bc.size(); ++i) blockwise.row(bc[i]) = x.row(static_cast<Eigen::Index>(i));
+      }
+      EXPECT_EQ(bits(blockwise), bits(lu.solve(B))) << "pattern " << c << ", " << cols << " columns, block by block";
     }
   }
 }

@@ -84,49 +84,40 @@ class BlockLU {
   const std::vector<Eigen::Index>& blockRows(int k) const { return single_ ? all_ : blocks_[static_cast<size_t>(k)].rows; }
   const std::vector<Eigen::Index>& blockCols(int k) const { return single_ ? all_ : blocks_[static_cast<size_t>(k)].cols; }
   // x_k = A_k⁻¹ r for block k: r's rows are the block's equations in blockRows order, x's rows
-  // its unknowns in blockCols order.
-  // (x: a matrix or vector of the block's size, its columns solved in place; no allocation in
-  // double.)
+  // its unknowns in blockCols order. x: a vector, or (double) a row-major matrix of right-hand
+  // sides (rowops::RowMatrix), solved in place without allocation.
   template <class Derived>
   void solveBlockInPlace(int k, Eigen::PlainObjectBase<Derived>& x) const {
     if constexpr (kDouble) {
-      solveInPlace(blocks_[static_cast<size_t>(k)], x.data(), x.rows(), x.cols(), x.rows());
+      const Block& b = blocks_[static_cast<size_t>(k)];
+      if (x.cols() == 1) {
+        solveVector(b, x.data(), x.rows());
+      } else {
+        static_assert(Derived::IsRowMajor || Derived::ColsAtCompileTime == 1,
+                      "BlockLU::solveBlockInPlace: several right-hand sides are stored row-major");
+        solveRowsBlock(b, x.data(), x.rows(), x.cols());
+      }
     } else {
       (void)k;
       x = whole_.solve(typename Derived::PlainObject(x));
     }
   }
-  template <class Derived>
-  typename Derived::PlainObject solveBlock(int k, const Eigen::MatrixBase<Derived>& r) const {
-    typename Derived::PlainObject x = r;
-    solveBlockInPlace(k, x);
-    return x;
-  }
 
-  // x ← A⁻¹ x for a vector or a matrix of right-hand sides (double: without allocation once
-  // the scratch has its size): each block's equations gathered, solved, scattered to its unknowns.
+  // x ← A⁻¹ x for a vector or a matrix of right-hand sides (double: a vector by substitution
+  // down the factors' columns, without allocation once the scratch has its size; several
+  // right-hand sides by solveRowsInPlace, a column-major matrix through a row-major copy).
   template <class Derived>
   void solveInPlace(Eigen::PlainObjectBase<Derived>& x) const {
     if constexpr (!kDouble) {
       x = whole_.solve(typename Derived::PlainObject(x));
+    } else if (x.cols() == 1) {
+      solveVectorInPlace(x.data(), false);
+    } else if constexpr (Derived::IsRowMajor) {
+      solveRowsInPlace(x.data(), x.cols());
     } else {
-      const Eigen::Index cols = x.cols();
-      scratch_.resize(static_cast<size_t>(n_ * cols));
-      double* y = scratch_.data();
-      for (const Block& bl : blocks_) {
-        const Eigen::Index m = static_cast<Eigen::Index>(bl.rows.size());
-        for (Eigen::Index c = 0; c < cols; ++c)
-          for (Eigen::Index i = 0; i < m; ++i) y[c * m + i] = x(bl.rows[static_cast<size_t>(i)], c);
-        solveInPlace(bl, y, m, cols, m);
-        y += m * cols;
-      }
-      y = scratch_.data();
-      for (const Block& bl : blocks_) {
-        const Eigen::Index m = static_cast<Eigen::Index>(bl.cols.size());
-        for (Eigen::Index c = 0; c < cols; ++c)
-          for (Eigen::Index i = 0; i < m; ++i) x(bl.cols[static_cast<size_t>(i)], c) = y[c * m + i];
-        y += m * cols;
-      }
+      rowops::RowMatrix r = x;
+      solveRowsInPlace(r.data(), r.cols());
+      x = r;
     }
   }
 
@@ -144,13 +135,13 @@ class BlockLU {
     if constexpr (!kDouble) {
       return whole_.transpose().solve(c);
     } else {
-      typename Derived::PlainObject y(c.rows(), c.cols());
-      for (const Block& bl : blocks_) {
-        const Eigen::Index m = static_cast<Eigen::Index>(bl.rows.size());
-        typename Derived::PlainObject r(m, c.cols());
-        for (Eigen::Index i = 0; i < m; ++i) r.row(i) = c.row(bl.cols[static_cast<size_t>(i)]);
-        solveTransposedInPlace(bl, r.data(), m, r.cols(), m);
-        for (Eigen::Index i = 0; i < m; ++i) y.row(bl.rows[static_cast<size_t>(i)]) = r.row(i);
+      typename Derived::PlainObject y = c;
+      if (y.cols() == 1) {
+        solveVectorInPlace(y.data(), true);
+      } else {
+        rowops::RowMatrix r = y;
+        solveRowsInPlace(r.data(), r.cols(), true);
+        y = r;
       }
       return y;
     }
@@ -159,8 +150,8 @@ class BlockLU {
   // X ← A⁻¹ X (transposed: A⁻ᵀ X) for the n × cols row-major X: right-hand side c's
   // entries in column c, each unknown's (equation's) values along one contiguous row, the layout
   // of forward AD tangents. The substitutions run along whole rows, vectorised across the
-  // right-hand sides; every column gets exactly solveInPlace's (solveTransposed's) operations in
-  // their order, so the results are the same bit for bit (tests/test_formulation.cpp).
+  // right-hand sides; every column gets exactly the vector solve's operations in their order, so
+  // the results are the same bit for bit as solving column by column (tests/test_formulation.cpp).
   void solveRowsInPlace(double* x, Eigen::Index cols, bool transposed = false) const {
     static_assert(kDouble, "BlockLU::solveRowsInPlace: double factors only");
     scratch_.resize(static_cast<size_t>(n_ * cols));
@@ -182,6 +173,29 @@ class BlockLU {
       for (Eigen::Index i = 0; i < m; ++i)
         std::copy_n(y + i * cols, cols, x + out[static_cast<size_t>(i)] * cols);
       y += m * cols;
+    }
+  }
+
+  // x ← A⁻¹ x (transposed: A⁻ᵀ x) for one vector: each block's equations gathered, solved,
+  // scattered to its unknowns.
+  void solveVectorInPlace(double* x, bool transposed) const {
+    static_assert(kDouble, "BlockLU::solveVectorInPlace: double factors only");
+    scratch_.resize(static_cast<size_t>(n_));
+    double* y = scratch_.data();
+    for (const Block& bl : blocks_) {
+      const std::vector<Eigen::Index>& in = transposed ? bl.cols : bl.rows;
+      const Eigen::Index m = static_cast<Eigen::Index>(in.size());
+      for (Eigen::Index i = 0; i < m; ++i) y[i] = x[in[static_cast<size_t>(i)]];
+      if (transposed) solveVectorTransposed(bl, y, m);
+      else solveVector(bl, y, m);
+      y += m;
+    }
+    y = scratch_.data();
+    for (const Block& bl : blocks_) {
+      const std::vector<Eigen::Index>& out = transposed ? bl.rows : bl.cols;
+      const Eigen::Index m = static_cast<Eigen::Index>(out.size());
+      for (Eigen::Index i = 0; i < m; ++i) x[out[static_cast<size_t>(i)]] = y[i];
+      y += m;
     }
   }
 
@@ -228,14 +242,14 @@ class BlockLU {
     Eigen::Index cols() const { return rows(); }
     Eigen::VectorXd solve(const Eigen::VectorXd& v) const {
       Eigen::VectorXd x = v;
-      solveInPlace(*b, x.data(), x.size(), 1, x.size());
+      solveVector(*b, x.data(), x.size());
       return x;
     }
     struct Adjoint {
       const Block* b;
       Eigen::VectorXd solve(const Eigen::VectorXd& v) const {
         Eigen::VectorXd x = v;
-        solveTransposedInPlace(*b, x.data(), x.size(), 1, x.size());
+        solveVectorTransposed(*b, x.data(), x.size());
         return x;
       }
     };
@@ -305,9 +319,9 @@ class BlockLU {
     }
   }
 
-  // solveInPlace and solveTransposedInPlace on the m × cols row-major y: the same operations
-  // per column (l y_j is l * y_j in both: the product commutes exactly; the column solve's skip
-  // of a zero y_j is subScaledNonzero's).
+  // solveVector and solveVectorTransposed on the m × cols row-major y: the same operations per
+  // column (l y_j is l * y_j in both: the product commutes exactly; the vector solve's skip of a
+  // zero y_j is subScaledNonzero's).
   static void solveRowsBlock(const Block& b, double* y, Eigen::Index m, Eigen::Index cols) {
     const double* a = b.lu.data();
     for (Eigen::Index k = 0; k < m; ++k) {
@@ -341,50 +355,40 @@ class BlockLU {
     }
   }
 
-  // x ← A⁻¹ x for the m × cols column-major x (leading dimension ld), P A = L U: the row
-  // exchanges, then column-oriented forward and back substitution. For the coach's blocks of
-  // 10 and 11 with a few right-hand sides this is a fraction of the instructions of Eigen's
-  // general triangular solvers, whose blocking and packing are sized for large systems.
-  static void solveInPlace(const Block& b, double* x, Eigen::Index m, Eigen::Index cols, Eigen::Index ld) {
+  // y ← A⁻¹ y for one vector of the block's size, P A = L U: the row exchanges, then forward and
+  // back substitution down the factors' contiguous columns (rowops::subScaled, as the
+  // integrator's Newton solve). For the coach's blocks of 10 and 11 a fraction of the
+  // instructions of Eigen's general triangular solvers, sized for large systems.
+  static void solveVector(const Block& b, double* y, Eigen::Index m) {
     const double* a = b.lu.data();
-    for (Eigen::Index c = 0; c < cols; ++c) {
-      double* y = x + c * ld;
-      for (Eigen::Index k = 0; k < m; ++k) std::swap(y[k], y[b.swaps[static_cast<size_t>(k)]]);  // P b
-      for (Eigen::Index j = 0; j < m; ++j) {  // L (unit lower)
-        const double yj = y[j];
-        if (yj == 0.0) continue;
-        const double* col = a + j * m;
-        for (Eigen::Index i = j + 1; i < m; ++i) y[i] -= col[i] * yj;
-      }
-      for (Eigen::Index j = m; j-- > 0;) {  // U
-        const double* col = a + j * m;
-        const double yj = y[j] /= col[j];
-        if (yj == 0.0) continue;
-        for (Eigen::Index i = 0; i < j; ++i) y[i] -= col[i] * yj;
-      }
+    for (Eigen::Index k = 0; k < m; ++k) std::swap(y[k], y[b.swaps[static_cast<size_t>(k)]]);  // P b
+    for (Eigen::Index j = 0; j < m; ++j) {  // L (unit lower)
+      const double yj = y[j];
+      if (yj != 0.0) rowops::subScaled(y + j + 1, a + j * m + j + 1, yj, m - j - 1);
+    }
+    for (Eigen::Index j = m; j-- > 0;) {  // U
+      const double yj = y[j] /= a[j * m + j];
+      if (yj != 0.0) rowops::subScaled(y, a + j * m, yj, j);
     }
   }
 
   // y ← A⁻ᵀ y: Aᵀ = Uᵀ Lᵀ P, so Uᵀ (lower) forward, Lᵀ (unit upper) back, then Pᵀ (the row
-  // exchanges in reverse order).
-  static void solveTransposedInPlace(const Block& b, double* x, Eigen::Index m, Eigen::Index cols, Eigen::Index ld) {
+  // exchanges in reverse order); each unknown a dot product with a factor column.
+  static void solveVectorTransposed(const Block& b, double* y, Eigen::Index m) {
     const double* a = b.lu.data();
-    for (Eigen::Index c = 0; c < cols; ++c) {
-      double* y = x + c * ld;
-      for (Eigen::Index j = 0; j < m; ++j) {  // Uᵀ w = y: row j of Uᵀ is column j of U
-        const double* col = a + j * m;
-        double s = y[j];
-        for (Eigen::Index i = 0; i < j; ++i) s -= col[i] * y[i];
-        y[j] = s / col[j];
-      }
-      for (Eigen::Index j = m; j-- > 0;) {  // Lᵀ v = w: row j of Lᵀ is column j of L below the diagonal
-        const double* col = a + j * m;
-        double s = y[j];
-        for (Eigen::Index i = j + 1; i < m; ++i) s -= col[i] * y[i];
-        y[j] = s;
-      }
-      for (Eigen::Index k = m; k-- > 0;) std::swap(y[k], y[b.swaps[static_cast<size_t>(k)]]);
+    for (Eigen::Index j = 0; j < m; ++j) {  // Uᵀ w = y: row j of Uᵀ is column j of U
+      const double* col = a + j * m;
+      double s = y[j];
+      for (Eigen::Index i = 0; i < j; ++i) s -= col[i] * y[i];
+      y[j] = s / col[j];
     }
+    for (Eigen::Index j = m; j-- > 0;) {  // Lᵀ v = w: row j of Lᵀ is column j of L below the diagonal
+      const double* col = a + j * m;
+      double s = y[j];
+      for (Eigen::Index i = j + 1; i < m; ++i) s -= col[i] * y[i];
+      y[j] = s;
+    }
+    for (Eigen::Index k = m; k-- > 0;) std::swap(y[k], y[b.swaps[static_cast<size_t>(k)]]);
   }
 
   // The connected components of the rows and columns joined by nonzero entries, each square;
@@ -462,7 +466,7 @@ class BlockLU {
   std::vector<Block> blocks_;       // double: the blocks (one when the matrix is kept whole)
   std::vector<Eigen::Index> all_;  // 0 … n-1: the rows and columns of the single block
   std::vector<Eigen::Index> parent_;
-  mutable std::vector<double> scratch_;  // solveInPlace
+  mutable std::vector<double> scratch_;  // the gathered right-hand sides of a solve
 };
 
 }  // namespace camber

@@ -113,10 +113,11 @@ struct Data {
   std::vector<CompositeInertia> Mbar;
   std::vector<Vec6<S>> Fbar;
   MatX<S> Mz, Mhat;
-  // The second transformation as Rᵀ (independent × all; R itself is RtT.transpose()), Rᵀ M,
-  // and the dependent block's right-hand sides, solved in place (kept to avoid allocation per
-  // evaluation).
-  MatX<S> RtT, MRT, dep_rhs;
+  // The second transformation as Rᵀ (independent × all; R itself is RtT.transpose()) and Rᵀ M,
+  // and the dependent block's right-hand sides, row-major for BlockLU's solve along whole rows
+  // and solved in place (kept to avoid allocation per evaluation).
+  MatX<S> RtT, MRT;
+  Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> dep_rhs;
   // The nonzero pattern of Rᵀ by coordinate: rt_rows[k] lists the independent coordinates (rows
   // of RtT) whose column k may be nonzero: {c} for independent coordinate c, the independent
   // coordinates its closure block involves for a dependent one, none for a driven one.

@@ -5,7 +5,9 @@
 
 #include <Eigen/Geometry>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "engine/road/road.hpp"
@@ -118,6 +120,74 @@ TEST(DiskContact, OnSpeedBumps) {
     }
   }
   EXPECT_GT(checked, 400);
+}
+
+// The sampling grids' sines and cosines are computed once per thread and kept
+// (contact_detail::gridTrig). The search must give exactly what sampling with std::sin and
+// std::cos at every call gives: the angles, the sines and cosines, and so the deepest grid
+// point, bit for bit; also after more distinct grids than the cache keeps (it starts afresh).
+TEST(DiskContact, KeptGridsGiveTheDirectSearchBitForBit) {
+  namespace cd = camber::contact_detail;
+  const Road road{1.0, {SpeedBump{10.0, 3.0, 0.1}, SpeedBump{20.0, 0.6, 0.08}, SpeedBump{25.0, 0.1, 0.05}}};
+  // The search as it sampled before the grids were kept.
+  auto direct = [&](const V3& c, const cd::RimBasis<double>& b, double centre, double half, int samples) {
+    auto depth = [&](double th) {
+      const V3 r = cd::rimPoint(c, b, kR, th);
+      return road.height(r(0), r(1)) - r(2);
+    };
+    double best_theta = centre, best = depth(centre);
+    for (int i = 0; i < samples; ++i) {
+      const double th = centre - half + 2.0 * half * i / (samples - 1);
+      const double g = depth(th);
+      if (g > best) {
+        best = g;
+        best_theta = th;
+      }
+    }
+    return best_theta;
+  };
+  auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  for (double centre : {0.0, -0.35, 0.0125, 1.1}) {
+    for (int samples : {2, 7, 49, 65}) {
+      const cd::GridTrig& g = cd::gridTrig(centre, 0.7, samples);
+      ASSERT_EQ(g.theta.size(), static_cast<size_t>(samples));
+      EXPECT_EQ(bits(g.sin_c), bits(std::sin(centre)));
+      EXPECT_EQ(bits(g.cos_c), bits(std::cos(centre)));
+      for (int i = 0; i < samples; ++i) {
+        const double th = centre - 0.7 + 2.0 * 0.7 * i / (samples - 1);
+        const size_t k = static_cast<size_t>(i);
+        EXPECT_EQ(bits(g.theta[k]), bits(th));
+        EXPECT_EQ(bits(g.sin[k]), bits(std::sin(th)));
+        EXPECT_EQ(bits(g.cos[k]), bits(std::cos(th)));
+      }
+    }
+  }
+  int checked = 0;
+  for (int pass = 0; pass < 2; ++pass) {  // the second pass finds every grid kept
+    for (double x = 8.8; x < 26.0; x += 0.0737) {
+      const V3 c(x, 0.4, kR - 0.02 + road.height(x, 0.4));
+      const cd::RimBasis<double> b = cd::rimBasis<double>(spinAxis(0.1, 0.05 * pass));
+      const int n = cd::coarseSamples(road, kR, 1.2, 49);
+      const double coarse = 2.4 / (n - 1);
+      const double start = cd::sampleDeepest(c, b, kR, road, 0.0, 1.2, n);
+      ASSERT_EQ(bits(start), bits(direct(c, b, 0.0, 1.2, n))) << x;
+      const double fine = cd::sampleDeepest(c, b, kR, road, start, coarse, 49);
+      ASSERT_EQ(bits(fine), bits(direct(c, b, start, coarse, 49))) << x;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 400);
+  // More distinct grids than are kept: the cache starts afresh and stays exact.
+  const V3 c(20.0, 0.4, kR - 0.02 + road.height(20.0, 0.4));
+  const cd::RimBasis<double> b = cd::rimBasis<double>(spinAxis(0.1, 0.0));
+  for (int i = 0; i < 5000; ++i) {
+    const double centre = -0.5 + 1e-4 * i;
+    const double got = cd::sampleDeepest(c, b, kR, road, centre, 0.05, 9);
+    if (i % 97 == 0) {
+      ASSERT_EQ(bits(got), bits(direct(c, b, centre, 0.05, 9))) << i;
+    }
+  }
+  EXPECT_EQ(bits(cd::sampleDeepest(c, b, kR, road, 0.0, 1.2, 49)), bits(direct(c, b, 0.0, 1.2, 49)));
 }
 
 TEST(DiskContact, DepthIsDifferentiable) {

@@ -16,7 +16,11 @@
 // Inclination γ = asin(a · n): positive when the wheel top leans to -y (right, seen from
 // behind). Penetration depth = (surface point - rim point) · n, positive in contact.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
 
 #include "engine/core/adolc_eigen.hpp"
 #include "engine/core/scalar.hpp"
@@ -96,34 +100,88 @@ RimBasis<S> rimBasis(const V3<S>& a) {
   return {f, cross(a, f)};
 }
 
+// The rim point at the angle whose sine and cosine are sn and cs.
 template <class S>
-V3<S> rimPoint(const V3<S>& c, const RimBasis<S>& b, double radius, const S& theta) {
-  using std::cos;
-  using std::sin;
-  const S s = S(radius * sin(theta)), co = S(radius * cos(theta));
+V3<S> rimPointAt(const V3<S>& c, const RimBasis<S>& b, double radius, const S& sn, const S& cs) {
+  const S s = S(radius * sn), co = S(radius * cs);
   V3<S> r;
   r << S(c(0) + s * b.f(0) + co * b.d(0)), S(c(1) + s * b.f(1) + co * b.d(1)),
       S(c(2) + s * b.f(2) + co * b.d(2));
   return r;
 }
 
-// Vertical penetration of the road into the disk at rim angle θ (double, for sampling).
+template <class S>
+V3<S> rimPoint(const V3<S>& c, const RimBasis<S>& b, double radius, const S& theta) {
+  using std::cos;
+  using std::sin;
+  return rimPointAt(c, b, radius, S(sin(theta)), S(cos(theta)));
+}
+
+// The angles of a sampling grid over [centre - half, centre + half] and their sines and
+// cosines; sin_c and cos_c of the centre itself.
+struct GridTrig {
+  std::vector<double> theta, sin, cos;
+  double sin_c = 0, cos_c = 1;
+};
+
+// The grid of (centre, half, samples), computed once per thread and kept: every evaluation's
+// contact search samples the same grids (the coarse one about θ = 0 and the fine ones about its
+// points), and their 2 × 49 or more sines and cosines were the search's largest cost. The values
+// are those std::sin and std::cos give for the grid's angles, so the search is unchanged bit for
+// bit. At most 4096 grids are kept (a road whose grids keep changing starts the cache afresh).
+inline const GridTrig& gridTrig(double centre, double half, int samples) {
+  struct Key {
+    std::uint64_t centre, half;
+    int samples;
+    bool operator==(const Key&) const = default;
+  };
+  struct KeyHash {
+    size_t operator()(const Key& k) const {
+      std::uint64_t h = k.centre * 0x9E3779B97F4A7C15ull;
+      h ^= (k.half + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
+      h ^= (static_cast<std::uint64_t>(k.samples) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2));
+      return static_cast<size_t>(h);
+    }
+  };
+  thread_local std::unordered_map<Key, GridTrig, KeyHash> cache;
+  const Key key{std::bit_cast<std::uint64_t>(centre), std::bit_cast<std::uint64_t>(half), samples};
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  if (cache.size() >= 4096) cache.clear();
+  GridTrig g;
+  g.sin_c = std::sin(centre);
+  g.cos_c = std::cos(centre);
+  const size_t n = static_cast<size_t>(std::max(samples, 0));
+  g.theta.resize(n);
+  g.sin.resize(n);
+  g.cos.resize(n);
+  for (int i = 0; i < samples; ++i) {
+    const double th = centre - half + 2.0 * half * i / (samples - 1);
+    const size_t k = static_cast<size_t>(i);
+    g.theta[k] = th;
+    g.sin[k] = std::sin(th);
+    g.cos[k] = std::cos(th);
+  }
+  return cache.emplace(key, std::move(g)).first->second;
+}
+
+// Vertical penetration of the road into the disk at the rim angle of sine sn and cosine cs
+// (double, for sampling).
 inline double penetrationAt(const V3<double>& c, const RimBasis<double>& b, double radius,
-                            const Road& road, double theta) {
-  const V3<double> r = rimPoint(c, b, radius, theta);
+                            const Road& road, double sn, double cs) {
+  const V3<double> r = rimPointAt(c, b, radius, sn, cs);
   return road.height(r(0), r(1)) - r(2);
 }
 
 // Best rim angle on a grid over [centre - half, centre + half] (double precision).
 inline double sampleDeepest(const V3<double>& c, const RimBasis<double>& b, double radius,
                             const Road& road, double centre, double half, int samples) {
-  double best_theta = centre, best = penetrationAt(c, b, radius, road, centre);
-  for (int i = 0; i < samples; ++i) {
-    const double th = centre - half + 2.0 * half * i / (samples - 1);
-    const double g = penetrationAt(c, b, radius, road, th);
-    if (g > best) {
-      best = g;
-      best_theta = th;
+  const GridTrig& g = gridTrig(centre, half, samples);
+  double best_theta = centre, best = penetrationAt(c, b, radius, road, g.sin_c, g.cos_c);
+  for (size_t i = 0; i < g.theta.size(); ++i) {
+    const double p = penetrationAt(c, b, radius, road, g.sin[i], g.cos[i]);
+    if (p > best) {
+      best = p;
+      best_theta = g.theta[i];
     }
   }
   return best_theta;

@@ -3,6 +3,7 @@
 #include "engine/sensitivity/ranking.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <cstdio>
 #include <type_traits>
@@ -37,7 +38,22 @@ struct Workspace {
   explicit Workspace(const Model& m) : a(m) {}
   Data<A> a;
   std::vector<A> zi, zdi;
+  // (Fixed-width forward types) the parameters, values and seeds, that a's constants were last
+  // resolved from: a run seeds the same ones at nearly every evaluation.
+  std::vector<A> resolved_params;
 };
+
+// Whether two lists of fixed-width forward scalars hold the same bits, values and directions.
+template <class A>
+bool sameBits(const std::vector<A>& x, const std::vector<A>& y) {
+  if (x.size() != y.size()) return false;
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (std::memcmp(&x[i].value(), &y[i].value(), sizeof(double)) != 0) return false;
+    if (std::memcmp(x[i].derivatives().data(), y[i].derivatives().data(), sizeof(double) * static_cast<size_t>(x[i].derivatives().size())) != 0)
+      return false;
+  }
+  return true;
+}
 
 // The multibody ODE with its sensitivity right-hand side by forward-mode AD of the same model
 // code: Eigen's fixed-width AutoDiffScalar (forward_ad.hpp) on the default path, in chunks of
@@ -268,7 +284,17 @@ class SensitivityOde : public MultibodyOde {
     for (size_t p = 0; p < a.params.size(); ++p) a.params[p] = d_.params[p];
     if (seed_params)
       for (int jj = 0; jj < cols; ++jj) setDerivative(a.params[static_cast<size_t>(params_[static_cast<size_t>(c0 + jj)])], jj, 1.0);
-    resolveConstants(a);
+    // The resolved constants (masses, inertias, hardpoints, lengths) depend on the parameters
+    // alone: kept while those are the same bits. (ADOL-C's traceless type: its global direction
+    // count may change between calls, so always resolved.)
+    if constexpr (ForwardAD<A>::fixed_width) {
+      if (!sameBits(a.params, w.resolved_params)) {
+        resolveConstants(a);
+        w.resolved_params = a.params;
+      }
+    } else {
+      resolveConstants(a);
+    }
   }
 
   Data<double>& d_;

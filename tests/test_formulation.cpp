@@ -328,6 +328,15 @@ TEST(Scalars, AdolcSolveOfZeroValuedRightHandSideDifferentiates) {
 namespace camber {
 namespace {
 
+// The bits of a matrix's or vector's entries, for comparisons that must be exact (the sign of
+// a zero and a NaN's payload included).
+template <class M>
+std::vector<std::uint64_t> bitsOf(const M& m) {
+  std::vector<std::uint64_t> v(static_cast<size_t>(m.size()));
+  std::memcpy(v.data(), m.data(), sizeof(double) * v.size());
+  return v;
+}
+
 // A random matrix that is block diagonal after random row and column permutations (blocks of
 // the given sizes), so that BlockLU splits it.
 MatX<double> permutedBlocks(const std::vector<int>& sizes, unsigned seed) {
@@ -404,11 +413,6 @@ TEST(BlockLU, SolvesAsTheWholeLUAndEstimatesTheCondition) {
 // zeros of both signs (the vector solve skips a zero: the sign of a zero result is part of the
 // result) and a NaN; so do a column-major matrix's solves and the block solve of the dynamics.
 TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
-  auto bits = [](const MatX<double>& m) {
-    std::vector<std::uint64_t> v(static_cast<size_t>(m.size()));
-    std::memcpy(v.data(), m.data(), sizeof(double) * v.size());
-    return v;
-  };
   std::mt19937 gen(2026);
   std::uniform_int_distribution<int> pick(0, 5);
   const std::vector<std::vector<int>> patterns = {{11, 10}, {1, 1, 3}, {2, 7}, {9}, {70, 3}};
@@ -437,11 +441,11 @@ TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
         rowops::RowMatrix got = B;
         lu.solveRowsInPlace(got.data(), cols, transposed);
         const std::string what = "pattern " + std::to_string(c) + ", " + std::to_string(cols) + " columns, transposed " + std::to_string(transposed);
-        EXPECT_EQ(bits(MatX<double>(got)), bits(want)) << what;
+        EXPECT_EQ(bitsOf(MatX<double>(got)), bitsOf(want)) << what;
         MatX<double> colmajor = B;  // the public solves of a column-major matrix
         if (transposed) colmajor = lu.solveTransposed(B);
         else lu.solveInPlace(colmajor);
-        EXPECT_EQ(bits(colmajor), bits(want)) << what;
+        EXPECT_EQ(bitsOf(colmajor), bitsOf(want)) << what;
       }
       // Block by block, as the dynamics stage solves R_d: block k's equations gathered into a
       // row-major matrix, its unknowns scattered back.
@@ -454,7 +458,48 @@ TEST(BlockLU, RowMajorSolvesEqualTheColumnSolvesBitForBit) {
         lu.solveBlockInPlace(k, x);
         for (size_t i = 0; i < bc.size(); ++i) blockwise.row(bc[i]) = x.row(static_cast<Eigen::Index>(i));
       }
-      EXPECT_EQ(bits(blockwise), bits(lu.solve(B))) << "pattern " << c << ", " << cols << " columns, block by block";
+      EXPECT_EQ(bitsOf(blockwise), bitsOf(lu.solve(B))) << "pattern " << c << ", " << cols << " columns, block by block";
+    }
+  }
+}
+
+// The paired substitution (rowops::luSubstituteInPlace: two factor columns per pass over y)
+// gives the column-by-column loop's result bit for bit: odd and even sizes, right-hand sides with
+// exact zeros of both signs (a zero y_j skips its column), zeros that arise during the solve, a
+// NaN.
+TEST(RowKernels, PairedSubstitutionEqualsTheColumnLoopBitForBit) {
+  auto columnLoop = [](const MatX<double>& a, VecX<double> y) {
+    const Eigen::Index n = a.rows();
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (y(j) != 0.0)
+        for (Eigen::Index i = j + 1; i < n; ++i) y(i) -= y(j) * a(i, j);
+    for (Eigen::Index j = n; j-- > 0;) {
+      y(j) /= a(j, j);
+      if (y(j) != 0.0)
+        for (Eigen::Index i = 0; i < j; ++i) y(i) -= y(j) * a(i, j);
+    }
+    return y;
+  };
+  std::mt19937 gen(11);
+  std::uniform_int_distribution<int> pick(0, 4);
+  for (Eigen::Index n : {1, 2, 3, 4, 5, 8, 10, 11, 21, 31, 40}) {
+    for (int trial = 0; trial < 20; ++trial) {
+      MatX<double> a = MatX<double>::Random(n, n) + 3.0 * MatX<double>::Identity(n, n);
+      // A factor column that zeroes the next unknown: y_1 = y_1 - l y_0 = 0 exactly.
+      VecX<double> y = VecX<double>::Random(n);
+      if (n > 2 && trial % 4 == 1) {
+        a(1, 0) = 0.5;
+        y(1) = 0.5 * y(0);
+      }
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const int k = pick(gen);
+        if (k == 0) y(i) = 0.0;
+        if (k == 1) y(i) = -0.0;
+      }
+      if (trial == 7) y(n - 1) = std::numeric_limits<double>::quiet_NaN();
+      VecX<double> got = y;
+      rowops::luSubstituteInPlace(a.data(), n, got.data());
+      EXPECT_EQ(bitsOf(got), bitsOf(columnLoop(a, y))) << "n " << n << ", trial " << trial;
     }
   }
 }

@@ -356,20 +356,12 @@ class BlockLU {
   }
 
   // y ← A⁻¹ y for one vector of the block's size, P A = L U: the row exchanges, then forward and
-  // back substitution down the factors' contiguous columns (rowops::subScaled, as the
+  // back substitution down the factors' contiguous columns (rowops::luSubstituteInPlace, as the
   // integrator's Newton solve). For the coach's blocks of 10 and 11 a fraction of the
   // instructions of Eigen's general triangular solvers, sized for large systems.
   static void solveVector(const Block& b, double* y, Eigen::Index m) {
-    const double* a = b.lu.data();
     for (Eigen::Index k = 0; k < m; ++k) std::swap(y[k], y[b.swaps[static_cast<size_t>(k)]]);  // P b
-    for (Eigen::Index j = 0; j < m; ++j) {  // L (unit lower)
-      const double yj = y[j];
-      if (yj != 0.0) rowops::subScaled(y + j + 1, a + j * m + j + 1, yj, m - j - 1);
-    }
-    for (Eigen::Index j = m; j-- > 0;) {  // U
-      const double yj = y[j] /= a[j * m + j];
-      if (yj != 0.0) rowops::subScaled(y, a + j * m, yj, j);
-    }
+    rowops::luSubstituteInPlace(b.lu.data(), m, y);
   }
 
   // y ← A⁻ᵀ y: Aᵀ = Uᵀ Lᵀ P, so Uᵀ (lower) forward, Lᵀ (unit upper) back, then Pᵀ (the row

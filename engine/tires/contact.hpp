@@ -202,9 +202,10 @@ S newtonStep(const V3<S>& c, const RimBasis<S>& b, double radius, const Road& ro
              const S& theta) {
   using std::cos;
   using std::sin;
-  const V3<S> r = rimPoint(c, b, radius, theta);
+  const S sn = S(sin(theta)), cs = S(cos(theta));
+  const V3<S> r = rimPointAt(c, b, radius, sn, cs);
   const RoadLocal<S> h = road.local(r(0), r(1));
-  const S s = S(radius * sin(theta)), co = S(radius * cos(theta));
+  const S s = S(radius * sn), co = S(radius * cs);
   // Rim tangent r' and curvature vector r''
   V3<S> t1, t2;
   for (int i = 0; i < 3; ++i) {

@@ -136,6 +136,69 @@ TEST_P(ClosedLoop, ConstraintJacobianMatchesFiniteDifferences) {
   }
 }
 
+// partitionPattern lists, for the workspace's partition, exactly the entries of Φ_z at its rows
+// that are not structural zeros, and every entry it leaves out is an exact zero of Φ_z at a
+// state away from the assembly (the loops that use the lists skip them).
+void expectPatternOfPartition(const Data<double>& d, const char* what) {
+  const PartitionPattern& pp = partitionPattern(d);
+  const Partition& P = d.part;
+  ASSERT_EQ(pp.rows, P.rows) << what;
+  ASSERT_EQ(pp.dep, P.dep) << what;
+  ASSERT_EQ(pp.indep, P.indep) << what;
+  ASSERT_EQ(pp.driven, P.driven) << what;
+  auto used = [&](int row, int k) { return d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(k)] != 0; };
+  auto contains = [](const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); };
+  for (size_t r = 0; r < P.rows.size(); ++r) {
+    const int row = P.rows[r];
+    for (size_t k = 0; k < P.dep.size(); ++k) {
+      EXPECT_EQ(contains(pp.dep_of_row[r], static_cast<int>(k)), used(row, P.dep[k])) << what << " row " << row;
+      EXPECT_EQ(contains(pp.rows_of_dep[k], static_cast<int>(r)), used(row, P.dep[k])) << what << " row " << row;
+    }
+    for (size_t c = 0; c < P.indep.size(); ++c) {
+      EXPECT_EQ(contains(pp.indep_of_row[r], P.indep[c]), used(row, P.indep[c])) << what << " row " << row;
+      EXPECT_EQ(contains(pp.rows_of_indep[c], static_cast<int>(r)), used(row, P.indep[c])) << what << " row " << row;
+    }
+    for (int k : P.driven) EXPECT_EQ(contains(pp.driven_of_row[r], k), used(row, k)) << what << " row " << row;
+    for (Eigen::Index k = 0; k < d.phi_z.cols(); ++k)
+      if (!used(row, static_cast<int>(k))) {
+        EXPECT_EQ(d.phi_z(row, k), 0.0) << what << " row " << row << " coordinate " << k;
+      }
+    // The lists keep the partition's order (the sums they drive add in that order).
+    EXPECT_TRUE(std::is_sorted(pp.dep_of_row[r].begin(), pp.dep_of_row[r].end())) << what;
+  }
+  for (const auto& l : pp.rows_of_dep) EXPECT_TRUE(std::is_sorted(l.begin(), l.end())) << what;
+}
+
+void expectPatternFollowsThePartition(const Model& m) {
+  Data<double> d(m);
+  randomState(d, 11);
+  ASSERT_FALSE(d.part.rows.empty());
+  expectPatternOfPartition(d, "assembled partition");
+  // Another partition of the same workspace: the rows in reverse order and the first dependent
+  // coordinate exchanged with the first independent one. The lists are made again.
+  std::reverse(d.part.rows.begin(), d.part.rows.end());
+  std::swap(d.part.dep.front(), d.part.indep.front());
+  expectPatternOfPartition(d, "changed partition");
+  // A copied workspace keeps lists that describe its own partition.
+  Data<double> e = d;
+  expectPatternOfPartition(e, "copied workspace");
+}
+
+TEST_P(ClosedLoop, PartitionPatternListsTheUsedEntriesOfEachPartition) { expectPatternFollowsThePartition(model_); }
+
+TEST(Coach, PartitionPatternListsTheUsedEntriesOfEachPartition) {
+  const Model m = loadModel(std::string(CAMBER_SOURCE_DIR) + "/models/coach/coach.json");
+  expectPatternFollowsThePartition(m);
+  // The coach's suspension loops do not involve ground: their rows have structural zeros in
+  // the chassis coordinates, so the lists are shorter than the partition's rows.
+  Data<double> d(m);
+  assemble(d);
+  const PartitionPattern& pp = partitionPattern(d);
+  size_t listed = 0;
+  for (const auto& l : pp.indep_of_row) listed += l.size();
+  EXPECT_LT(listed, d.part.rows.size() * d.part.indep.size());
+}
+
 // Body velocities Z = [ṡ; ω] against central differences of the poses along ż, and the bias
 // accelerations Φ̈(z̈ = 0) against differences of Φ_z ż along ż.
 TEST_P(Formulation, VelocitiesAndBiasMatchFiniteDifferences) {

@@ -20,6 +20,21 @@ struct Partition {
   double rcond = 1.0;  // reciprocal condition estimate of Φ_d when chosen
 };
 
+// Where Φ_z's entries at a partition's rows are not structural zeros (Data::row_uses), listed
+// for the loops over Φ_z's blocks that run at every evaluation (velocities, accelerations, the
+// solves with Φ_d in AD scalars, the Maggi residual), so they visit only those entries, in the
+// partition's order. Made by partitionPattern() (semi_recursive.hxx) for the partition it
+// records, and made again when the partition changes.
+struct PartitionPattern {
+  bool built = false;
+  std::vector<int> indep, dep, driven, rows;  // the partition listed
+  // By row position r (in rows): the positions k in dep, and the coordinates of indep and of
+  // driven, whose entry in row rows[r] is used.
+  std::vector<std::vector<int>> dep_of_row, indep_of_row, driven_of_row;
+  // By position in dep and in indep: the row positions r whose entry in that column is used.
+  std::vector<std::vector<int>> rows_of_dep, rows_of_indep;
+};
+
 // Per-tire results of the force stage (for output channels and checks).
 template <class S>
 struct TireReport {
@@ -81,6 +96,10 @@ struct Data {
   // row_uses[r][k]: whether Φ_z(r, k) is not a structural zero. (Set at construction.)
   std::vector<int> row_common;
   std::vector<std::vector<char>> row_uses;
+  std::vector<std::vector<int>> row_used_cols;  // row_uses[r] as the list of its used k
+  // row_uses listed for the current partition (partitionPattern(); kept while `part` is the
+  // same, so mutable: reading it from a const workspace may make it).
+  mutable PartitionPattern part_pattern;
   BlockLU<S> lu_dep;  // factorization of Φ_d (selected rows × dependent), loop by loop
   // Traceless AD only: the factorization of Φ_d's values from a double evaluation at the same
   // state. When set, solves with Φ_d use x = A⁻¹ b, dx = A⁻¹ (db - dA x) in double arithmetic

@@ -49,6 +49,9 @@ template <class S> void solvePosition(Data<S>& d, double t, const SolverOptions&
 // rounding error in Φ_r (PointAlong |P_a| + |P_b| + |P_b - P_a| [m]; Distance
 // |d| (|P_a| + |P_b|) + |d|² + L² [m²]; Dot 1).
 template <class S> VecX<double> constraintRoundingScales(const Data<S>& d);
+// Data::part_pattern for the workspace's current partition: the entries of Φ_z at its rows
+// that are not structural zeros, made again whenever the partition changed since it was made.
+template <class S> const PartitionPattern& partitionPattern(const Data<S>& d);
 // Velocity stage: driven and dependent rates from the independent ones; body velocities.
 template <class S> void solveVelocity(Data<S>& d);
 // Its last part: body velocities Z from all rates d.zd (no constraint used).

@@ -72,6 +72,11 @@ Data<S>::Data(const Model& m) : model(&m) {
       for (size_t q = 0; q + static_cast<size_t>(row_common[i]) < pk.size(); ++q) row_uses[i][static_cast<size_t>(pk[q])] = 1;
     }
   }
+  row_used_cols.assign(m.rows.size(), {});
+  for (size_t i = 0; i < m.rows.size(); ++i) {
+    for (size_t k = 0; k < n; ++k)
+      if (row_uses[i][k]) row_used_cols[i].push_back(static_cast<int>(k));
+  }
   resetParameters(*this);
   // Default partition: every non-driven coordinate independent, no constraint rows.
   for (int k = 0; k < m.nq(); ++k) {
@@ -255,11 +260,46 @@ bool usesEntry(const Data<S>& d, Eigen::Index row, Eigen::Index k) {
   return d.row_uses[static_cast<size_t>(row)][static_cast<size_t>(k)] != 0;
 }
 
-// s += Σ_k Φ_z(row, k) x(k) over the coordinates `cols`, structural zeros left out.
+// Data::part_pattern for the current partition, made again when the partition changed.
+template <class S>
+const PartitionPattern& partitionPattern(const Data<S>& d) {
+  PartitionPattern& pp = d.part_pattern;
+  const Partition& P = d.part;
+  if (pp.built && pp.rows == P.rows && pp.dep == P.dep && pp.indep == P.indep && pp.driven == P.driven) return pp;
+  pp.rows = P.rows;
+  pp.dep = P.dep;
+  pp.indep = P.indep;
+  pp.driven = P.driven;
+  const size_t nr = P.rows.size();
+  pp.dep_of_row.assign(nr, {});
+  pp.indep_of_row.assign(nr, {});
+  pp.driven_of_row.assign(nr, {});
+  pp.rows_of_dep.assign(P.dep.size(), {});
+  pp.rows_of_indep.assign(P.indep.size(), {});
+  for (size_t r = 0; r < nr; ++r) {
+    const Eigen::Index row = P.rows[r];
+    for (size_t k = 0; k < P.dep.size(); ++k)
+      if (usesEntry(d, row, P.dep[k])) pp.dep_of_row[r].push_back(static_cast<int>(k));
+    for (int k : P.indep)
+      if (usesEntry(d, row, k)) pp.indep_of_row[r].push_back(k);
+    for (int k : P.driven)
+      if (usesEntry(d, row, k)) pp.driven_of_row[r].push_back(k);
+  }
+  for (size_t k = 0; k < P.dep.size(); ++k)
+    for (size_t r = 0; r < nr; ++r)
+      if (usesEntry(d, P.rows[r], P.dep[k])) pp.rows_of_dep[k].push_back(static_cast<int>(r));
+  for (size_t c = 0; c < P.indep.size(); ++c)
+    for (size_t r = 0; r < nr; ++r)
+      if (usesEntry(d, P.rows[r], P.indep[c])) pp.rows_of_indep[c].push_back(static_cast<int>(r));
+  pp.built = true;
+  return pp;
+}
+
+// s += Σ_k Φ_z(row, k) x(k) over the coordinates `cols` (a list of partitionPattern(): the
+// entries of `row` that are not structural zeros, in the partition's order).
 template <class S, class X>
 void addRowTimes(const Data<S>& d, Eigen::Index row, const std::vector<int>& cols, const X& x, S& s) {
-  for (int k : cols)
-    if (usesEntry(d, row, k)) s += d.phi_z(row, k) * x(k);
+  for (int k : cols) s += d.phi_z(row, k) * x(k);
 }
 
 template <class S>
@@ -272,8 +312,7 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
       d.phi_z.setZero();
     } else {
       for (size_t i = 0; i < m.rows.size(); ++i)
-        for (Eigen::Index k = 0; k < d.phi_z.cols(); ++k)
-          if (usesEntry(d, static_cast<Eigen::Index>(i), k)) d.phi_z(static_cast<Eigen::Index>(i), k) = S(0);
+        for (int k : d.row_used_cols[i]) d.phi_z(static_cast<Eigen::Index>(i), k) = S(0);
     }
   }
   for (size_t i = 0; i < m.rows.size(); ++i) {
@@ -408,13 +447,15 @@ VecX<S> depSolve(const Data<S>& d, const VecX<S>& b, bool transposed = false) {
       // r_i = db_i - Σ_k x_k dA_ik (x passive), structural zeros left out; r row-major, row i
       // direction by direction as a tangent is, for the solve along whole rows.
       using Tangent = std::decay_t<decltype(tangentOf(b(0)))>;
+      const PartitionPattern& pp = partitionPattern(d);
+      const auto& used = transposed ? pp.rows_of_dep : pp.dep_of_row;
       rowops::RowMatrix r(nr, nd);
       for (Eigen::Index i = 0; i < nr; ++i) {
         Tangent acc = Tangent::Zero(nd);
-        for (Eigen::Index k = 0; k < nr; ++k) {
+        for (int k : used[static_cast<size_t>(i)]) {
           const int row = rows[static_cast<size_t>(transposed ? k : i)];
           const int col = dep[static_cast<size_t>(transposed ? i : k)];
-          if (usesEntry(d, row, col)) acc += tangentOf(d.phi_z(row, col)) * xv(k);
+          acc += tangentOf(d.phi_z(row, col)) * xv(k);
         }
         r.row(i) = (tangentOf(b(i)) - acc).transpose();
       }
@@ -627,11 +668,12 @@ void solveVelocity(Data<S>& d) {
   const Eigen::Index nr = static_cast<Eigen::Index>(rows.size());
   if (nr > 0) {
     // Φ_d ż_d = -(Φ_i ż_i + Φ_k ż_k): everything but the dependent columns on the right.
+    const PartitionPattern& pp = partitionPattern(d);
     VecX<S> rhs = VecX<S>::Zero(nr);
     for (Eigen::Index i = 0; i < nr; ++i) {
       S s = S(0);
-      addRowTimes(d, rows[static_cast<size_t>(i)], d.part.indep, d.zd, s);
-      addRowTimes(d, rows[static_cast<size_t>(i)], d.part.driven, d.zd, s);
+      addRowTimes(d, rows[static_cast<size_t>(i)], pp.indep_of_row[static_cast<size_t>(i)], d.zd, s);
+      addRowTimes(d, rows[static_cast<size_t>(i)], pp.driven_of_row[static_cast<size_t>(i)], d.zd, s);
       rhs(i) = -s;
     }
     const VecX<S> zdd = depSolve(d, rhs);
@@ -941,11 +983,12 @@ void forceStage(Data<S>& d) {
   d.kvec.setZero();
   for (int k : P.driven) d.kvec(k) = d.zdd(k);
   if (nr > 0) {
+    const PartitionPattern& pp = partitionPattern(d);
     VecX<S> rhs(nr);
     for (Eigen::Index r = 0; r < nr; ++r) {
       const Eigen::Index row = P.rows[static_cast<size_t>(r)];
       S s = d.phi_bias(row);
-      addRowTimes(d, row, P.driven, d.zdd, s);
+      addRowTimes(d, row, pp.driven_of_row[static_cast<size_t>(r)], d.zdd, s);
       rhs(r) = -s;
     }
     d.lu_dep.solveInPlace(rhs);
@@ -988,12 +1031,13 @@ void accelerationsFrom(Data<S>& d, const VecX<S>& zdd_i) {
   for (size_t c = 0; c < P.indep.size(); ++c) d.zdd(P.indep[c]) = zdd_i(static_cast<Eigen::Index>(c));
   const Eigen::Index nr = static_cast<Eigen::Index>(P.rows.size());
   if (nr == 0) return;
+  const PartitionPattern& pp = partitionPattern(d);
   VecX<S> rhs(nr);
   for (Eigen::Index r = 0; r < nr; ++r) {
     const Eigen::Index row = P.rows[static_cast<size_t>(r)];
     S s = d.phi_bias(row);
-    addRowTimes(d, row, P.indep, d.zdd, s);
-    addRowTimes(d, row, P.driven, d.zdd, s);
+    addRowTimes(d, row, pp.indep_of_row[static_cast<size_t>(r)], d.zdd, s);
+    addRowTimes(d, row, pp.driven_of_row[static_cast<size_t>(r)], d.zdd, s);
     rhs(r) = -s;
   }
   const VecX<S> zdd_d = depSolve(d, rhs);
@@ -1035,13 +1079,11 @@ VecX<S> maggiResidual(Data<S>& d) {
     VecX<S> rd(nr);
     for (Eigen::Index r = 0; r < nr; ++r) rd(r) = res(P.dep[static_cast<size_t>(r)]);
     const VecX<S> lam = depSolve(d, rd, true);  // Φ_d⁻ᵀ v_d
+    const PartitionPattern& pp = partitionPattern(d);
     for (Eigen::Index c = 0; c < ni; ++c) {
       S s = S(0);
       const int k = P.indep[static_cast<size_t>(c)];
-      for (Eigen::Index r = 0; r < nr; ++r) {
-        const int row = P.rows[static_cast<size_t>(r)];
-        if (usesEntry(d, row, k)) s += d.phi_z(row, k) * lam(r);
-      }
+      for (int r : pp.rows_of_indep[static_cast<size_t>(c)]) s += d.phi_z(P.rows[static_cast<size_t>(r)], k) * lam(r);
       G(c) -= s;
     }
   }
@@ -1087,6 +1129,7 @@ S kineticEnergy(const Data<S>& d) {
   template void bodyFrames<S>(Data<S>&);                                                   \
   template void evaluateConstraints<S>(Data<S>&, bool);                                    \
   template VecX<double> constraintRoundingScales<S>(const Data<S>&);                       \
+  template const PartitionPattern& partitionPattern<S>(const Data<S>&);                    \
   template void solvePosition<S>(Data<S>&, double, const SolverOptions&);                  \
   template void solveVelocity<S>(Data<S>&);                                                \
   template void biasAccelerations<S>(Data<S>&);                                            \

@@ -24,6 +24,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(ADOLC REQUIRED IMPORTED_TARGET adolc)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 find_package(Boost REQUIRED)
+# Clusters: the MPI executor (app/modules/mpi_module.cpp, libcamber-mpi.so) when Open MPI
+# (libopenmpi-dev) is present.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  message(STATUS "Camber: MPI executor enabled (MPI ${MPI_CXX_VERSION}, libcamber-mpi.so)")
+else()
+  message(STATUS "Camber: MPI not found, camber run uses worker processes only")
+endif()
 
 # Code for x86-64-v3 processors (AVX2, FMA; Intel since 2013, AMD since 2017) when the building
 # machine is one: Eigen's packets, and so the 20-direction tangents of the sensitivity type, are

@@ -5,18 +5,28 @@ target_compile_options(camber PRIVATE ${CAMBER_WARNINGS})
 # start of every process, so they live in modules loaded by the commands that use them
 # (app/modules.hpp), built beside the executable and installed in lib/camber.
 target_link_libraries(camber PRIVATE Camber::engine CLI11::CLI11 ${CMAKE_DL_LIBS})
-set(CAMBER_MODULES camber_offscreen_module)
+# A module: libcamber-NAME.so from modules/NAME_module.cpp, linked with the given libraries;
+# with a definition for the executable (which then loads it), when given as WITH <definition>.
+set(CAMBER_MODULES)
+function(camber_module name)
+  cmake_parse_arguments(ARG "" "WITH" "" ${ARGN})
+  add_library(camber_${name}_module MODULE modules/${name}_module.cpp)
+  target_link_libraries(camber_${name}_module PRIVATE ${ARG_UNPARSED_ARGUMENTS})
+  set_target_properties(camber_${name}_module PROPERTIES OUTPUT_NAME camber-${name})
+  if(ARG_WITH)
+    target_compile_definitions(camber PRIVATE ${ARG_WITH}=1)
+  endif()
+  set(CAMBER_MODULES ${CAMBER_MODULES} camber_${name}_module PARENT_SCOPE)
+endfunction()
 # libcamber-offscreen.so: `camber render` and the frames of `camber run` (OSMesa, no display).
-add_library(camber_offscreen_module MODULE modules/offscreen_module.cpp)
-target_link_libraries(camber_offscreen_module PRIVATE Camber::offscreen)
-set_target_properties(camber_offscreen_module PROPERTIES OUTPUT_NAME camber-offscreen)
+camber_module(offscreen Camber::offscreen)
 # libcamber-report.so: the batch report (Qt Charts rendered off-screen) when the Qt libraries are built.
 if(CAMBER_BUILD_GUI)
-  add_library(camber_report_module MODULE modules/report_module.cpp)
-  target_link_libraries(camber_report_module PRIVATE Camber::report Camber::engine)
-  set_target_properties(camber_report_module PROPERTIES OUTPUT_NAME camber-report)
-  list(APPEND CAMBER_MODULES camber_report_module)
-  target_compile_definitions(camber PRIVATE CAMBER_WITH_REPORT=1)
+  camber_module(report Camber::report Camber::engine WITH CAMBER_WITH_REPORT)
+endif()
+# libcamber-mpi.so: Open MPI for `camber run` under mpirun, loaded only by processes mpirun started.
+if(MPI_CXX_FOUND)
+  camber_module(mpi MPI::MPI_CXX Camber::engine WITH CAMBER_WITH_MPI)
 endif()
 foreach(mod ${CAMBER_MODULES})
   target_compile_options(${mod} PRIVATE ${CAMBER_WARNINGS})

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
+#include "app/modules.hpp"
 #include "app/report_hook.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/io/atomic_file.hpp"

@@ -9,7 +9,7 @@
 #include "app/commands.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/run_control.hpp"
-#include "engine/study/executor.hpp"
+#include "app/modules.hpp"
 
 namespace {
 
@@ -44,13 +44,18 @@ class TerminalProgress {
 };
 
 int finish(int code) {
-  camber::mpiFinalize();
+  camber::app::mpiFinalize();
   return code;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  camber::mpiInitIfLaunched(&argc, &argv);  // only under mpirun (camber run on a cluster)
+  try {
+    camber::app::mpiInitIfLaunched(&argc, &argv);  // only under mpirun (camber run on a cluster)
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "camber: cannot start MPI: %s\n", e.what());
+    return 1;
+  }
   CLI::App app{"Camber: dynamic response optimization of multibody vehicle models (SI units)"};
   camber::app::registerAll(app);
   // Output line by line, also into a pipe (a long command is never silent mid-line).

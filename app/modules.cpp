@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
@@ -11,8 +12,11 @@ namespace camber::app {
 namespace {
 
 // dlopen of `file` beside the executable or in ../lib/camber; the entry function `symbol`
-// returns the module's object. Loaded once, never unloaded.
-const void* loadModule(const std::string& file, const char* symbol) {
+// returns the module's object. Loaded once, never unloaded. `scope` RTLD_LOCAL, or RTLD_GLOBAL
+// for Open MPI: it dlopens its own components, and an Open MPI built without linking them to
+// libmpi finds its symbols in the global scope only (Debian's components work either way: the
+// mpirun test passes with both).
+const void* loadModule(const std::string& file, const char* symbol, int scope = RTLD_LOCAL) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
@@ -24,7 +28,7 @@ const void* loadModule(const std::string& file, const char* symbol) {
       reasons += "\n  " + p.string() + ": not there";
       continue;
     }
-    void* h = ::dlopen(p.c_str(), RTLD_NOW | RTLD_LOCAL);
+    void* h = ::dlopen(p.c_str(), RTLD_NOW | scope);
     if (!h) {
       const char* why = ::dlerror();
       reasons += "\n  " + p.string() + ": " + (why ? why : "cannot be loaded");
@@ -42,7 +46,32 @@ const void* loadModule(const std::string& file, const char* symbol) {
                            "target of the same name, and installed beside it or in ../lib/camber):" + reasons);
 }
 
+// The MPI module once mpiInitIfLaunched has loaded it (null: not under mpirun, or no MPI).
+const MpiModule* g_mpi = nullptr;
+
 }  // namespace
+
+void mpiInitIfLaunched(int* argc, char*** argv) {
+#ifdef CAMBER_WITH_MPI
+  if (g_mpi || (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE"))) return;
+  const auto* m = static_cast<const MpiModule*>(loadModule("libcamber-mpi.so", "camber_mpi_module", RTLD_GLOBAL));
+  m->init(argc, argv);
+  g_mpi = m;
+#else
+  (void)argc;
+  (void)argv;
+#endif
+}
+
+void mpiFinalize() {
+  if (g_mpi) g_mpi->finalize();
+}
+
+int mpiRank() { return g_mpi ? g_mpi->rank() : 0; }
+
+int mpiSize() { return g_mpi ? g_mpi->size() : 1; }
+
+std::unique_ptr<Executor> makeMpiExecutor() { return g_mpi ? g_mpi->executor() : nullptr; }
 
 const OffscreenModule& offscreenModule() {
   static const auto* m = static_cast<const OffscreenModule*>(loadModule("libcamber-offscreen.so", "camber_offscreen_module"));

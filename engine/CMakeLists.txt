@@ -13,16 +13,6 @@ target_link_libraries(camber_engine PUBLIC
   SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
   PkgConfig::ADOLC PkgConfig::NLOPT Boost::headers)
 
-# Clusters: the MPI executor when Open MPI (libopenmpi-dev) is present.
-find_package(MPI COMPONENTS CXX QUIET)
-if(MPI_CXX_FOUND)
-  target_link_libraries(camber_engine PUBLIC MPI::MPI_CXX)
-  target_compile_definitions(camber_engine PUBLIC CAMBER_WITH_MPI=1)
-  message(STATUS "Camber: MPI executor enabled (${MPI_CXX_LIBRARY_VERSION_STRING})")
-else()
-  message(STATUS "Camber: MPI not found, camber run uses worker processes only")
-endif()
-
 # camber_offscreen: the 3D scene (engine/render) rendered off screen with no display, through
 # Mesa's OSMesa (libosmesa6-dev, pkg-config osmesa), and PNG files (libpng-dev). `camber render`,
 # the frames of `camber run` and tests/test_render*.cpp use it.

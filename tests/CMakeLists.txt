@@ -36,6 +36,9 @@ endforeach()
 # The command-line tests run the real executable.
 add_dependencies(test_cli camber)
 add_dependencies(test_batch camber)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(test_batch PRIVATE CAMBER_WITH_MPI=1)  # the mpirun case
+endif()
 if(TARGET test_render)
   add_dependencies(test_render camber)  # its CLI cases run `camber render`
 endif()

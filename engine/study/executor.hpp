@@ -30,15 +30,8 @@ class Executor {
 // jobs <= 1: serial; otherwise that many worker processes.
 std::unique_ptr<Executor> makeExecutor(int jobs);
 
-// MPI (engine/study/executor_mpi.cpp; built when Open MPI is found at configure time). Under
-// `mpirun -n N`, every rank runs the same program and the MPI executor deals each study's tasks
-// over the ranks; rank 0 alone journals and writes. Without MPI (or not launched by mpirun) the
-// functions report one rank and makeMpiExecutor() returns null.
-bool mpiAvailable();
-void mpiInitIfLaunched(int* argc, char*** argv);
-void mpiFinalize();
-int mpiRank();
-int mpiSize();
-std::unique_ptr<Executor> makeMpiExecutor();
+// The MPI executor (`camber run` under mpirun on a cluster) is not in the engine: it lives in
+// the executable's module libcamber-mpi.so (app/modules/mpi_module.cpp, app/modules.hpp), so
+// that only processes launched by mpirun load Open MPI.
 
 }  // namespace camber

@@ -1,23 +1,27 @@
-// The MPI executor (built when Open MPI is found): every rank runs the same deterministic study
-// program (SPMD); at each map() the tasks are dealt round-robin over the ranks, each rank runs
-// its own, and the results and records are exchanged (MPI_Allgatherv of their JSON) so that
-// every rank sees every result, in task order, and goes on identically. Only rank 0 journals,
-// prints and writes files (the caller's business: see isRoot()). The serial executor is the
-// reference: the numbers are the same (a test runs mpirun -n 2).
-#include "engine/study/executor.hpp"
-
-#ifdef CAMBER_WITH_MPI
+// libcamber-mpi.so: Open MPI for `camber run` under mpirun, loaded by the executable only when
+// mpirun launched it (app/modules.hpp). Linked into `camber`, Open MPI cost every process 1.6 ms
+// of CPU time and 100 page faults at start-up, 2.8 % of a plain step-steer run.
+//
+// The MPI executor: every rank runs the same deterministic study program (SPMD); at each map()
+// the tasks are dealt round-robin over the ranks, each rank runs its own, and the results and
+// records are exchanged (MPI_Allgatherv of their JSON) so that every rank sees every result, in
+// task order, and goes on identically. Only rank 0 journals, prints and writes files (the
+// caller's business). The serial executor is the reference: the numbers are the same (a test
+// runs mpirun -n 2).
 #include <mpi.h>
 
-#include <cstdlib>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-namespace camber {
+#include "app/modules.hpp"
+#include "engine/study/executor.hpp"
+
+namespace camber::app {
 namespace {
 
-class MpiExecutor : public Executor {
+class MpiExecutor final : public Executor {
  public:
   MpiExecutor() {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
@@ -67,57 +71,36 @@ class MpiExecutor : public Executor {
   int rank_ = 0, size_ = 1;
 };
 
+class Module final : public MpiModule {
+ public:
+  void init(int* argc, char*** argv) const override {
+    int ready = 0;
+    MPI_Initialized(&ready);
+    if (!ready) MPI_Init(argc, argv);
+  }
+  void finalize() const override {
+    int ready = 0, done = 0;
+    MPI_Initialized(&ready);
+    MPI_Finalized(&done);
+    if (ready && !done) MPI_Finalize();
+  }
+  int rank() const override {
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+  }
+  int size() const override {
+    int s = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &s);
+    return s;
+  }
+  std::unique_ptr<Executor> executor() const override { return std::make_unique<MpiExecutor>(); }
+};
+
 }  // namespace
+}  // namespace camber::app
 
-bool mpiAvailable() { return true; }
-
-void mpiInitIfLaunched(int* argc, char*** argv) {
-  // Initialise only under mpirun (Open MPI sets OMPI_COMM_WORLD_SIZE; PMI launchers PMI_SIZE):
-  // a plain run needs no MPI, and worker processes are forked only without it.
-  if (!std::getenv("OMPI_COMM_WORLD_SIZE") && !std::getenv("PMI_SIZE")) return;
-  int ready = 0;
-  MPI_Initialized(&ready);
-  if (!ready) MPI_Init(argc, argv);
+extern "C" __attribute__((visibility("default"))) const void* camber_mpi_module() {
+  static const camber::app::Module m;
+  return static_cast<const camber::app::MpiModule*>(&m);
 }
-
-void mpiFinalize() {
-  int ready = 0, done = 0;
-  MPI_Initialized(&ready);
-  MPI_Finalized(&done);
-  if (ready && !done) MPI_Finalize();
-}
-
-int mpiRank() {
-  int ready = 0;
-  MPI_Initialized(&ready);
-  if (!ready) return 0;
-  int r = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &r);
-  return r;
-}
-
-int mpiSize() {
-  int ready = 0;
-  MPI_Initialized(&ready);
-  if (!ready) return 1;
-  int s = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &s);
-  return s;
-}
-
-std::unique_ptr<Executor> makeMpiExecutor() { return std::make_unique<MpiExecutor>(); }
-
-}  // namespace camber
-
-#else
-
-namespace camber {
-bool mpiAvailable() { return false; }
-void mpiInitIfLaunched(int*, char***) {}
-void mpiFinalize() {}
-int mpiRank() { return 0; }
-int mpiSize() { return 1; }
-std::unique_ptr<Executor> makeMpiExecutor() { return nullptr; }
-}  // namespace camber
-
-#endif

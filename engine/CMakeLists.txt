@@ -30,10 +30,15 @@ target_link_libraries(camber_offscreen PUBLIC camber_engine PRIVATE PkgConfig::O
 # 20-double copies and sums became out-of-line calls that took 30 % of a sensitivity run. With
 # the limits raised the code is the same arithmetic in the same order (outputs byte-identical);
 # the 19-parameter step-steer sensitivity run took 2.06 -> 1.50 s CPU (docs/sensitivity.md, Speed).
+# The callers' own growth limit (large-function-growth) was the next one: at 1000 % the AD
+# stages (nodeFrames, bodyFrames, the Maggi residual, the bias accelerations) still called 349
+# such kernels out of line (objdump -dr of semi_recursive_forward.cpp.o), at 10000 % 12; the
+# 19-parameter DDM over the bumps 23.30 -> 21.65 G instructions, outputs byte-identical, the
+# unit compiles in about a minute either way.
 # (GCC's parameters: other compilers, the fuzzers' clang, do without.)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set(CAMBER_HOT_UNITS multibody/semi_recursive.cpp multibody/semi_recursive_forward.cpp
       sensitivity/direct_differentiation.cpp)
   set_source_files_properties(${CAMBER_HOT_UNITS} PROPERTIES COMPILE_OPTIONS
-    "--param=inline-unit-growth=400;--param=large-function-growth=1000;--param=max-inline-insns-single=1000")
+    "--param=inline-unit-growth=400;--param=large-function-growth=10000;--param=max-inline-insns-single=1000")
 endif()

@@ -222,13 +222,15 @@ using camber::test::shell;
 
 // The headless commands start without the heavy libraries (app/modules.hpp): the dynamic loader's
 // own list of what it loads (LD_DEBUG=libs) for a simulation has the engine's libraries and none
-// of OSMesa, LLVM or Qt; `render` loads them through libcamber-offscreen.so.
-TEST(Cli, SimulateLoadsNeitherOsmesaNorQt) {
+// of OSMesa, LLVM, Qt or Open MPI; `render` loads them through libcamber-offscreen.so (and only a
+// process that mpirun started loads libcamber-mpi.so: Batch.MpiRanksGiveTheNumbersOfOneProcess).
+TEST(Cli, SimulateLoadsNeitherOsmesaQtNorMpi) {
   const std::string out = testing::TempDir() + "/modules-sim.csv";
   const CliRun sim = shell("LD_DEBUG=libs " + kCamber + " simulate " + kModels + "a01-pendulum.json --t-end 0.1 --dt-out 0.05 --out " + out);
   ASSERT_EQ(sim.code, 0) << sim.out;
   EXPECT_NE(sim.out.find("libsundials_cvodes"), std::string::npos) << "LD_DEBUG output missing:\n" << sim.out.substr(0, 2000);
-  for (const char* lib : {"libOSMesa", "libLLVM", "libQt6", "libcamber-offscreen", "libcamber-report"})
+  for (const char* lib : {"libOSMesa", "libLLVM", "libQt6", "libcamber-offscreen", "libcamber-report", "libmpi", "libopen-pal",
+                          "libcamber-mpi"})
     EXPECT_EQ(sim.out.find(lib), std::string::npos) << lib << " was loaded by camber simulate";
   const CliRun ren = shell("LD_DEBUG=libs " + kCamber + " render " + kModels + "a01-pendulum.json --size 32x32 --out " +
                            testing::TempDir() + "/modules-render.png");

@@ -3,9 +3,9 @@
 // only when a command needs them: the off-screen renderer (OSMesa, which brings LLVM) for
 // `camber render` and the frames of `camber run`, the batch report (Qt Widgets, Charts, Svg)
 // for `camber run`, and Open MPI for `camber run` under mpirun. Linked into the executable they
-// cost every process 0.06 s, 0.03 s and 1.6 ms of CPU time at start-up (dynamic loading and
+// cost every process 0.06 s, 0.03 s and about 2 ms of CPU time at start-up (dynamic loading and
 // relocation): the first two were half of a whole `camber simulate` of the step steer, Open MPI
-// 2.8 % of it (README, "Layout").
+// 3 % of it (`camber --version` 5.8-6.1 -> 4.0-4.1 ms; README, "Layout").
 #include <memory>
 #include <string>
 

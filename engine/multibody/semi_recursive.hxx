@@ -307,13 +307,10 @@ void evaluateConstraints(Data<S>& d, bool jacobian) {
   const Model& m = *d.model;
   if (jacobian) {
     // Only the entries addJacobianRow writes (the structural zeros stay zero from the
-    // construction on): for AD scalars the whole matrix is 20 doubles per entry.
-    if constexpr (std::is_same_v<S, double>) {
-      d.phi_z.setZero();
-    } else {
-      for (size_t i = 0; i < m.rows.size(); ++i)
-        for (int k : d.row_used_cols[i]) d.phi_z(static_cast<Eigen::Index>(i), k) = S(0);
-    }
+    // construction on): for AD scalars the whole matrix is 20 doubles per entry, and in double
+    // the coach's used entries are a fraction of its 21 × 37.
+    for (size_t i = 0; i < m.rows.size(); ++i)
+      for (int k : d.row_used_cols[i]) d.phi_z(static_cast<Eigen::Index>(i), k) = S(0);
   }
   for (size_t i = 0; i < m.rows.size(); ++i) {
     const ConstraintRow& cr = m.rows[i];

@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include "app/commands.hpp"
+#include "app/modules.hpp"
 #include "engine/core/errors.hpp"
 #include "engine/core/run_control.hpp"
-#include "app/modules.hpp"
 
 namespace {
 

@@ -276,21 +276,22 @@ const PartitionPattern& partitionPattern(const Data<S>& d) {
   pp.driven_of_row.assign(nr, {});
   pp.rows_of_dep.assign(P.dep.size(), {});
   pp.rows_of_indep.assign(P.indep.size(), {});
+  // One pass over the rows fills each list and its transpose (rows in increasing order).
   for (size_t r = 0; r < nr; ++r) {
     const Eigen::Index row = P.rows[r];
     for (size_t k = 0; k < P.dep.size(); ++k)
-      if (usesEntry(d, row, P.dep[k])) pp.dep_of_row[r].push_back(static_cast<int>(k));
-    for (int k : P.indep)
-      if (usesEntry(d, row, k)) pp.indep_of_row[r].push_back(k);
+      if (usesEntry(d, row, P.dep[k])) {
+        pp.dep_of_row[r].push_back(static_cast<int>(k));
+        pp.rows_of_dep[k].push_back(static_cast<int>(r));
+      }
+    for (size_t c = 0; c < P.indep.size(); ++c)
+      if (usesEntry(d, row, P.indep[c])) {
+        pp.indep_of_row[r].push_back(P.indep[c]);
+        pp.rows_of_indep[c].push_back(static_cast<int>(r));
+      }
     for (int k : P.driven)
       if (usesEntry(d, row, k)) pp.driven_of_row[r].push_back(k);
   }
-  for (size_t k = 0; k < P.dep.size(); ++k)
-    for (size_t r = 0; r < nr; ++r)
-      if (usesEntry(d, P.rows[r], P.dep[k])) pp.rows_of_dep[k].push_back(static_cast<int>(r));
-  for (size_t c = 0; c < P.indep.size(); ++c)
-    for (size_t r = 0; r < nr; ++r)
-      if (usesEntry(d, P.rows[r], P.indep[c])) pp.rows_of_indep[c].push_back(static_cast<int>(r));
   pp.built = true;
   return pp;
 }
